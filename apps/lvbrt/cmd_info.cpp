@@ -1,0 +1,116 @@
+// `lvbrt info SCENE [--time T] [--json]`
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+
+namespace lvbrt::cli {
+namespace {
+
+struct InfoArgs {
+  SceneArgs scene;
+  bool json = false;
+};
+
+nlohmann::json vec_json(const Vec3d& v) { return {v.x, v.y, v.z}; }
+nlohmann::json vec_json(const Vec3f& v) { return {v.x, v.y, v.z}; }
+
+nlohmann::json info_json(const LoadedScene& s) {
+  const SceneDescription& d = s.description;
+  const Scene& sc = s.scene;
+  const Aabbf b = sc.bounds();
+  nlohmann::json lights = nlohmann::json::array();
+  for (const PointLight& l : sc.lights)
+    lights.push_back({{"position", vec_json(l.position)}, {"color", {l.color.r, l.color.g, l.color.b}}, {"name", l.name}});
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& w : s.diagnostics.warnings())
+    warnings.push_back({{"kind", w.kind}, {"where", w.first.str()}, {"message", w.message}, {"count", w.count}});
+  const Camera& c = sc.camera;
+  return {
+      {"scene", d.source},
+      {"time", sc.time},
+      {"triangles", sc.triangles.size()},
+      {"triangles_in_files", d.stats.triangles_in_files},
+      {"zero_area_dropped", d.stats.zero_area_dropped},
+      {"hidden_at_time", sc.stats.hidden_triangles},
+      {"degenerate_after_transform", sc.stats.degenerate_dropped},
+      {"vertices", sc.positions.size()},
+      {"meshes", sc.meshes.size()},
+      {"materials", sc.materials.size()},
+      {"textures", sc.textures.size()},
+      {"animations", d.animations.size()},
+      {"transform_nodes", d.nodes.size()},
+      {"files_read", d.stats.files_read},
+      {"includes_expanded", d.stats.includes_expanded},
+      {"lights", lights},
+      {"camera",
+       {{"from", vec_json(c.from)}, {"at", vec_json(c.at)}, {"up", vec_json(c.up)}, {"fov_y_deg", c.fov_y_deg},
+        {"hither", c.hither}, {"width", c.width}, {"height", c.height}, {"animated", d.camera_animation != kNoIndex}}},
+      {"bounds", b.empty() ? nlohmann::json(nullptr) : nlohmann::json{{"min", vec_json(b.lo)}, {"max", vec_json(b.hi)}}},
+      {"load_seconds", d.stats.load_seconds},
+      {"snapshot_seconds", s.snapshot_seconds},
+      {"warnings", warnings},
+  };
+}
+
+std::string fmt(const char* format, auto... values) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, values...);
+  return buf;
+}
+
+std::string vec_text(const Vec3d& v) { return fmt("(%.6g, %.6g, %.6g)", v.x, v.y, v.z); }
+std::string vec_text(const Vec3f& v) { return vec_text(Vec3d(v)); }
+
+void print_text(const LoadedScene& s) {
+  const SceneDescription& d = s.description;
+  const Scene& sc = s.scene;
+  const Camera& c = sc.camera;
+  const Aabbf b = sc.bounds();
+  std::cout << "scene        " << d.source << "  (t = " << sc.time << ")\n"
+            << "triangles    " << sc.triangles.size() << "  (in files " << d.stats.triangles_in_files
+            << ", zero-area dropped " << d.stats.zero_area_dropped;
+  if (sc.stats.hidden_triangles) std::cout << ", hidden at this time " << sc.stats.hidden_triangles;
+  if (sc.stats.degenerate_dropped) std::cout << ", degenerate after transform " << sc.stats.degenerate_dropped;
+  std::cout << ")\n"
+            << "vertices     " << sc.positions.size() << '\n'
+            << "meshes       " << sc.meshes.size() << "  (" << d.nodes.size() << " transform blocks, "
+            << d.animations.size() << " animations)\n"
+            << "materials    " << sc.materials.size() << '\n'
+            << "textures     " << sc.textures.size() << '\n'
+            << "lights       " << sc.lights.size() << '\n';
+  for (std::size_t i = 0; i < sc.lights.size(); ++i) {
+    const PointLight& l = sc.lights[i];
+    std::cout << "  " << i << ": " << vec_text(l.position) << fmt("  colour (%.3g, %.3g, %.3g)", l.color.r, l.color.g, l.color.b)
+              << (l.name.empty() ? "" : "  '" + l.name + "'") << '\n';
+  }
+  std::cout << "camera       from " << vec_text(c.from) << " at " << vec_text(c.at) << " up " << vec_text(c.up) << '\n'
+            << "             fov " << c.fov_y_deg << " deg, hither " << c.hither << ", " << c.width << "x" << c.height
+            << (d.camera_animation != kNoIndex ? ", keyframed" : "") << '\n'
+            << "bounds       " << (b.empty() ? std::string("(empty)") : vec_text(b.lo) + " - " + vec_text(b.hi)) << '\n'
+            << "load time    " << fmt("%.3f s", d.stats.load_seconds) << "  (" << d.stats.files_read << " files, "
+            << d.stats.includes_expanded << " includes; snapshot " << fmt("%.3f s", s.snapshot_seconds) << ")\n";
+}
+
+}  // namespace
+
+void register_info(CLI::App& app) {
+  auto args = std::make_shared<InfoArgs>();
+  CLI::App* cmd = app.add_subcommand("info", "Load a scene and print what it holds");
+  add_scene_options(*cmd, args->scene);
+  cmd->add_flag("--json", args->json, "Print JSON on stdout instead of text");
+  cmd->callback([args] {
+    const LoadedScene s = load(args->scene);
+    if (args->json)
+      std::cout << info_json(s).dump(2) << '\n';
+    else
+      print_text(s);
+  });
+}
+
+}  // namespace lvbrt::cli

@@ -1,0 +1,16 @@
+// lvbrt: the command-line interface. One subcommand per file (cmd_*.cpp).
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "lvbrt/base/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"lvbrt: ray tracing with LVB (light visibility bit) shadow-test culling"};
+  app.set_version_flag("--version", std::string("lvbrt ") + lvbrt::kVersion);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  lvbrt::cli::register_info(app);
+  return lvbrt::cli::run_main(app, argc, argv);
+}

@@ -1,0 +1,16 @@
+# lvbrt_add_module(NAME SOURCES ... DEPENDS ...)
+# Defines the static library lvbrt_<NAME> for src/lvbrt/<NAME>/. DEPENDS lists the lvbrt
+# modules (without prefix) it may use; this is what enforces the one-way layering.
+function(lvbrt_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;LIBS" ${ARGN})
+  add_library(lvbrt_${name} STATIC ${ARG_SOURCES})
+  add_library(lvbrt::${name} ALIAS lvbrt_${name})
+  target_include_directories(lvbrt_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(lvbrt_${name} PRIVATE lvbrt_warnings)
+  foreach(dep IN LISTS ARG_DEPENDS)
+    target_link_libraries(lvbrt_${name} PUBLIC lvbrt_${dep})
+  endforeach()
+  if(ARG_LIBS)
+    target_link_libraries(lvbrt_${name} ${ARG_LIBS})
+  endif()
+endfunction()

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (build-fuzz/) and runs each for SECONDS (default 60),
+# seeded with the committed test inputs. Any crash, leak, timeout or OOM fails the script.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+seconds=${1:-60}
+build_dir="$root/build-fuzz"
+bash "$root/scripts/install-deps.sh"
+cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ -DLVBRT_FUZZ=ON -DLVBRT_NATIVE=OFF \
+  -DLVBRT_BUILD_TESTS=OFF -DLVBRT_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build_dir" --parallel "$(nproc)" --target fuzz_aff fuzz_ply
+for target in aff ply; do
+  corpus=$(mktemp -d)
+  find "$root/tests/data" -type f \( -name "*.$target" -o -name "*.$target.txt" \) -exec cp {} "$corpus/" \;
+  echo "fuzz_$target: ${seconds}s"
+  "$build_dir/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -dict="$root/fuzz/$target.dict" \
+    -max_len=65536 -print_final_stats=1 "$corpus" 2>&1 | tail -n 40
+  rm -rf "$corpus"
+done

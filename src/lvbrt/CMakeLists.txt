@@ -1,0 +1,27 @@
+# One static library per module; DEPENDS is the allowed dependency direction
+# (docs/ARCHITECTURE.md): base <- geometry <- scene <- io.
+configure_file(base/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lvbrt/base/version.h @ONLY)
+
+lvbrt_add_module(base
+  SOURCES base/diagnostics.cpp base/error.cpp
+  LIBS PUBLIC TBB::tbb)
+target_include_directories(lvbrt_base PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+lvbrt_add_module(geometry
+  SOURCES geometry/transform.cpp
+  DEPENDS base)
+
+lvbrt_add_module(scene
+  SOURCES scene/animation.cpp scene/snapshot.cpp scene/tessellate.cpp scene/framing.cpp
+          scene/builtin_scenes.cpp scene/scene_description.cpp
+  DEPENDS geometry)
+
+lvbrt_add_module(io
+  SOURCES io/aff_lexer.cpp io/aff_reader.cpp io/ply_reader.cpp io/obj_reader.cpp
+          io/image_reader.cpp io/scene_loader.cpp io/file_bytes.cpp
+  DEPENDS scene
+  LIBS PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
+
+# Everything the library offers, for the CLI, tests and benchmarks.
+add_library(lvbrt INTERFACE)
+target_link_libraries(lvbrt INTERFACE lvbrt_io)

@@ -1,0 +1,20 @@
+# One GoogleTest binary per library module; every *_test.cpp under tests/<module>/ joins it.
+include(GoogleTest)
+
+function(lvbrt_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(lvbrt_${module}_tests ${sources})
+  target_link_libraries(lvbrt_${module}_tests PRIVATE lvbrt lvbrt_warnings GTest::gtest_main GTest::gmock
+    nlohmann_json::nlohmann_json)
+  target_include_directories(lvbrt_${module}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(lvbrt_${module}_tests PRIVATE LVBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(lvbrt_${module}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${module} ENVIRONMENT "LVBRT_CLI=$<TARGET_FILE:lvbrt_cli>")
+endfunction()
+
+foreach(module base geometry scene io apps)
+  lvbrt_module_tests(${module})
+endforeach()

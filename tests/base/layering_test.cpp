@@ -1,0 +1,52 @@
+// Enforces the one-way module dependencies of docs/ARCHITECTURE.md by scanning #include lines:
+// a module may include only itself and the modules below it.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// module -> modules it may include (besides itself). Keep in sync with src/lvbrt/CMakeLists.txt.
+const std::map<std::string, std::set<std::string>> kAllowed = {
+    {"base", {}},
+    {"geometry", {"base"}},
+    {"scene", {"base", "geometry"}},
+    {"io", {"base", "geometry", "scene"}},
+};
+
+TEST(Layering, ModulesIncludeOnlyTheModulesBelowThem) {
+  const fs::path src = fs::path(LVBRT_SOURCE_DIR) / "src" / "lvbrt";
+  const std::regex include_re(R"(#include\s+"lvbrt/([a-z_]+)/)");
+  std::size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(src)) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path rel = fs::relative(entry.path(), src);
+    const std::string ext = rel.extension().string();
+    if (ext != ".h" && ext != ".cpp" && ext != ".in") continue;
+    const std::string module = rel.begin()->string();
+    const auto allowed = kAllowed.find(module);
+    ASSERT_NE(allowed, kAllowed.end()) << "module '" << module << "' missing from the layering table";
+    std::ifstream in(entry.path());
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+      ++number;
+      std::smatch m;
+      if (!std::regex_search(line, m, include_re)) continue;
+      const std::string target = m[1];
+      EXPECT_TRUE(target == module || allowed->second.count(target))
+          << rel.string() << ":" << number << " includes module '" << target << "'";
+    }
+    ++files;
+  }
+  EXPECT_GT(files, 20u);
+}
+
+}  // namespace

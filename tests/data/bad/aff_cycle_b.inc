@@ -1,0 +1,1 @@
+i 0 aff_cycle_a.aff
