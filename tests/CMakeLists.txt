@@ -2,7 +2,7 @@
 include(GoogleTest)
 
 function(lvbrt_module_tests module)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT sources)
     return()
   endif()
@@ -15,6 +15,6 @@ function(lvbrt_module_tests module)
     PROPERTIES LABELS ${module} ENVIRONMENT "LVBRT_CLI=$<TARGET_FILE:lvbrt_cli>")
 endfunction()
 
-foreach(module base geometry scene io apps)
+foreach(module base geometry scene io accel lvb render sim apps)
   lvbrt_module_tests(${module})
 endforeach()

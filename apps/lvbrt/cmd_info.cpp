@@ -3,19 +3,56 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "kd_options.h"
+#include "lvbrt/accel/kdtree.h"
 
 namespace lvbrt::cli {
 namespace {
 
 struct InfoArgs {
   SceneArgs scene;
+  KdArgs kd;
+  bool accel = false;
   bool json = false;
 };
+
+nlohmann::json accel_json(const KdTree& tree, const std::string& preset) {
+  const KdTreeStats& s = tree.stats();
+  const KdTreeConfig& c = tree.config();
+  return {{"preset", preset},
+          {"config",
+           {{"traversal_cost", c.traversal_cost}, {"intersection_cost", c.intersection_cost},
+            {"empty_bonus", c.empty_bonus}, {"bonus_includes_traversal", c.bonus_includes_traversal},
+            {"max_depth", c.depth_limit(s.triangles)}, {"leaf_triangles", c.leaf_triangles},
+            {"max_leaf_triangles", c.max_leaf_triangles}, {"bad_refine_limit", c.bad_refine_limit}}},
+          {"nodes", s.nodes},
+          {"leaves", s.leaves},
+          {"empty_leaves", s.empty_leaves},
+          {"nonempty_leaves", s.leaves - s.empty_leaves},
+          {"max_leaf_depth", s.max_leaf_depth},
+          {"mean_leaf_depth", s.mean_leaf_depth},
+          {"mean_triangles_per_nonempty_leaf", s.mean_triangles_per_nonempty_leaf},
+          {"references_per_triangle", s.references_per_triangle},
+          {"sah_cost", s.sah_cost},
+          {"build_seconds", s.build_seconds},
+          {"memory_bytes", s.memory_bytes}};
+}
+
+void print_accel(const KdTree& tree, const std::string& preset) {
+  const KdTreeStats& s = tree.stats();
+  std::printf("kd-tree      preset '%s': %zu nodes, %zu leaves (%zu empty, %zu non-empty)\n", preset.c_str(), s.nodes,
+              s.leaves, s.empty_leaves, s.leaves - s.empty_leaves);
+  std::printf("             leaf depth max %u, mean %.2f; %.2f triangles per non-empty leaf; %.2f references per triangle\n",
+              s.max_leaf_depth, s.mean_leaf_depth, s.mean_triangles_per_nonempty_leaf, s.references_per_triangle);
+  std::printf("             SAH cost %.2f; build %.3f s; %.1f MiB\n", s.sah_cost, s.build_seconds,
+              double(s.memory_bytes) / (1 << 20));
+}
 
 nlohmann::json vec_json(const Vec3d& v) { return {v.x, v.y, v.z}; }
 nlohmann::json vec_json(const Vec3f& v) { return {v.x, v.y, v.z}; }
@@ -103,13 +140,21 @@ void register_info(CLI::App& app) {
   auto args = std::make_shared<InfoArgs>();
   CLI::App* cmd = app.add_subcommand("info", "Load a scene and print what it holds");
   add_scene_options(*cmd, args->scene);
+  cmd->add_flag("--accel", args->accel, "Also build the kd-tree and print its statistics");
+  add_kd_options(*cmd, args->kd);
   cmd->add_flag("--json", args->json, "Print JSON on stdout instead of text");
   cmd->callback([args] {
     const LoadedScene s = load(args->scene);
-    if (args->json)
-      std::cout << info_json(s).dump(2) << '\n';
-    else
+    std::optional<KdTree> tree;
+    if (args->accel) tree = KdTree::build(s.scene.triangle_vertices(), kd_config(args->kd));
+    if (args->json) {
+      nlohmann::json j = info_json(s);
+      if (tree) j["accel"] = accel_json(*tree, args->kd.preset);
+      std::cout << j.dump(2) << '\n';
+    } else {
       print_text(s);
+      if (tree) print_accel(*tree, args->kd.preset);
+    }
   });
 }
 

@@ -7,4 +7,10 @@ namespace lvbrt::cli {
 /// `lvbrt info SCENE`: what a scene holds.
 void register_info(CLI::App& app);
 
+/// `lvbrt bench accel SCENE`: kd-tree against Embree.
+void register_bench(CLI::App& app);
+
+/// `lvbrt sim-mem TRACE | --synthetic KIND`: the simulated memory system on a trace.
+void register_sim_mem(CLI::App& app);
+
 }  // namespace lvbrt::cli

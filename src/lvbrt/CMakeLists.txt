@@ -12,7 +12,7 @@ lvbrt_add_module(geometry
   DEPENDS base)
 
 lvbrt_add_module(scene
-  SOURCES scene/animation.cpp scene/snapshot.cpp scene/tessellate.cpp scene/framing.cpp
+  SOURCES scene/animation.cpp scene/snapshot.cpp scene/tessellate.cpp scene/framing.cpp scene/pinhole.cpp
           scene/builtin_scenes.cpp scene/scene_description.cpp
   DEPENDS geometry)
 
@@ -22,6 +22,21 @@ lvbrt_add_module(io
   DEPENDS scene
   LIBS PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 
+# accel sees only geometry: it is given triangles, never the scene.
+lvbrt_add_module(accel
+  SOURCES accel/kdtree_build.cpp accel/kdtree_traverse.cpp accel/kdtree_config.cpp accel/clip.cpp
+          accel/embree_scene.cpp
+  DEPENDS geometry
+  LIBS PRIVATE embree)
+
+# render: rays, shading, images (uses accel and scene; never sim).
+lvbrt_add_module(render
+  SOURCES render/ray_sets.cpp
+  DEPENDS accel scene)
+
+# The hardware simulator (sim/core, sim/cache, sim/dram, later sim/units) has its own file.
+add_subdirectory(sim)
+
 # Everything the library offers, for the CLI, tests and benchmarks.
 add_library(lvbrt INTERFACE)
-target_link_libraries(lvbrt INTERFACE lvbrt_io)
+target_link_libraries(lvbrt INTERFACE lvbrt_io lvbrt_accel lvbrt_render lvbrt_sim)

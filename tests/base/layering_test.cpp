@@ -19,6 +19,10 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"geometry", {"base"}},
     {"scene", {"base", "geometry"}},
     {"io", {"base", "geometry", "scene"}},
+    {"accel", {"base", "geometry"}},
+    {"lvb", {"base", "geometry", "scene", "accel"}},
+    {"render", {"base", "geometry", "scene", "accel", "lvb"}},
+    {"sim", {"base"}},  // sim/dram and sim/cache see only sim/core; units will add accel, lvb
 };
 
 TEST(Layering, ModulesIncludeOnlyTheModulesBelowThem) {

@@ -10,6 +10,7 @@
 
 #include "lvbrt/base/error.h"
 #include "lvbrt/geometry/aabb.h"
+#include "lvbrt/geometry/triangle.h"
 #include "lvbrt/geometry/vec.h"
 #include "lvbrt/scene/camera.h"
 #include "lvbrt/scene/color.h"
@@ -63,6 +64,8 @@ struct Scene {
   }
   /// Box of all triangle vertices (empty when there are no triangles).
   Aabbf bounds() const;
+  /// The corners of every triangle, in triangle order (what acceleration structures take).
+  std::vector<TriangleVertices> triangle_vertices() const;
 };
 
 /// Evaluates the description at time t (transforms, visibility, `tpa`, camera, lights).

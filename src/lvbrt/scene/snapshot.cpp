@@ -134,6 +134,14 @@ Aabbf Scene::bounds() const {
   return box;
 }
 
+std::vector<TriangleVertices> Scene::triangle_vertices() const {
+  std::vector<TriangleVertices> out;
+  out.reserve(triangles.size());
+  for (const Triangle& tri : triangles)
+    out.push_back({positions[tri.v[0]], positions[tri.v[1]], positions[tri.v[2]]});
+  return out;
+}
+
 Scene snapshot(const SceneDescription& d, double t) {
   Scene scene;
   scene.source = d.source;

@@ -1,0 +1,121 @@
+// `lvbrt bench accel SCENE`: our kd-tree against Embree on the same triangles, rays and threads.
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "kd_options.h"
+#include "lvbrt/accel/embree_scene.h"
+#include "lvbrt/base/stopwatch.h"
+#include "lvbrt/render/ray_sets.h"
+
+namespace lvbrt::cli {
+namespace {
+
+struct BenchArgs {
+  SceneArgs scene;
+  KdArgs kd;
+  int threads = 0;
+  int repeats = 3;
+  std::size_t random_rays = 1000000;
+  bool json = false;
+};
+
+// Best of `repeats` wall times of `work`, which traces `count` rays.
+template <class Work>
+double best_mrays(int repeats, std::size_t count, Work&& work) {
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    Stopwatch clock;
+    work();
+    best = std::min(best, clock.seconds());
+  }
+  return count / best / 1e6;
+}
+
+void run_accel(const BenchArgs& args) {
+  const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  const LoadedScene loaded = load(args.scene);
+  const Scene& scene = loaded.scene;
+  const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
+  const KdTreeConfig config = kd_config(args.kd);
+
+  // Builds, best of the repeats for both.
+  KdTree tree;
+  double kd_build = 1e300, embree_build = 1e300;
+  std::unique_ptr<EmbreeScene> embree;
+  for (int r = 0; r < args.repeats; ++r) {
+    tree = KdTree::build(triangles, config);
+    kd_build = std::min(kd_build, tree.stats().build_seconds);
+    embree = std::make_unique<EmbreeScene>(triangles, threads);
+    embree_build = std::min(embree_build, embree->build_seconds());
+  }
+
+  const std::vector<Ray> camera = camera_rays(scene.camera);
+  std::vector<RayHit> hits(camera.size());
+  tree.intersect(camera, hits);
+  const std::vector<Ray> shadow = shadow_rays(camera, hits, scene.lights);
+  const std::vector<Ray> random = random_rays(scene.bounds(), args.random_rays, 1);
+
+  struct Row {
+    const char* name;
+    std::size_t rays;
+    double ours, embree;
+  };
+  std::vector<Row> rows;
+  std::vector<RayHit> out(std::max(camera.size(), random.size()));
+  std::vector<std::uint8_t> blocked(shadow.size());
+  const auto closest = [&](const char* name, const std::vector<Ray>& rays) {
+    std::span<RayHit> o(out.data(), rays.size());
+    rows.push_back({name, rays.size(), best_mrays(args.repeats, rays.size(), [&] { tree.intersect(rays, o); }),
+                    best_mrays(args.repeats, rays.size(), [&] { embree->intersect(rays, o); })});
+  };
+  closest("camera", camera);
+  rows.push_back({"shadow", shadow.size(),
+                  best_mrays(args.repeats, shadow.size(), [&] { tree.occluded(shadow, blocked); }),
+                  best_mrays(args.repeats, shadow.size(), [&] { embree->occluded(shadow, blocked); })});
+  closest("random", random);
+
+  if (args.json) {
+    nlohmann::json j = {{"scene", scene.source}, {"threads", threads}, {"triangles", triangles.size()},
+                        {"kd_preset", args.kd.preset}, {"build_seconds", {{"kdtree", kd_build}, {"embree", embree_build}}},
+                        {"leaves", tree.stats().leaves}};
+    for (const Row& r : rows)
+      j["mrays_per_second"][r.name] = {{"rays", r.rays}, {"kdtree", r.ours}, {"embree", r.embree}, {"ratio", r.ours / r.embree}};
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("%s: %zu triangles, %d threads, kd preset '%s' (%zu leaves)\n", scene.source.c_str(),
+              triangles.size(), threads, args.kd.preset.c_str(), tree.stats().leaves);
+  std::printf("%-8s %12s %12s %12s %8s\n", "", "rays", "kd-tree", "Embree", "ratio");
+  std::printf("%-8s %12s %10.3f s %10.3f s %8.2f\n", "build", "", kd_build, embree_build, embree_build / kd_build);
+  for (const Row& r : rows)
+    std::printf("%-8s %12zu %6.2f Mray/s %6.2f Mray/s %8.2f\n", r.name, r.rays, r.ours, r.embree, r.ours / r.embree);
+  std::printf("ratio = kd-tree speed / Embree speed (best of %d runs each)\n", args.repeats);
+}
+
+}  // namespace
+
+void register_bench(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks against peers");
+  bench->require_subcommand(1);
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* accel = bench->add_subcommand("accel", "kd-tree vs Embree: build time and Mrays/s on camera, shadow and random rays");
+  add_scene_options(*accel, args->scene);
+  add_kd_options(*accel, args->kd);
+  accel->add_option("--threads", args->threads, "Worker threads for both engines (default: all cores)")->check(CLI::Range(1, 1024));
+  accel->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
+  accel->add_option("--random-rays", args->random_rays, "Number of random rays")->check(CLI::Range(1, 100000000))->capture_default_str();
+  accel->add_flag("--json", args->json, "Print JSON on stdout");
+  accel->callback([args] { run_accel(*args); });
+}
+
+}  // namespace lvbrt::cli

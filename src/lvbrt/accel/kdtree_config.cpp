@@ -1,0 +1,60 @@
+#include "lvbrt/accel/kdtree_config.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "lvbrt/base/error.h"
+
+namespace lvbrt {
+
+int KdTreeConfig::depth_limit(std::size_t n) const {
+  if (max_depth > 0) return std::min(max_depth, 60);
+  const double d = 8 + 1.3 * std::log2(static_cast<double>(std::max<std::size_t>(n, 1)));
+  return std::min(static_cast<int>(std::lround(d)), 60);
+}
+
+namespace {
+
+struct Preset {
+  const char* name;
+  KdTreeConfig config;
+};
+
+// pbrt-v3 (KdTreeAccel): isectCost 80, traversalCost 1, emptyBonus 0.5, maxPrims 1.
+// Wald & Havran 2006: K_T 15, K_I 20, empty-cut bonus 0.8 (their lambda).
+// "default" is the faster of the two for rendering (docs/BENCHMARKS.md); "paper" gives about
+// the paper's leaf-to-triangle ratios (Table 3) for comparing LVB at its granularity.
+KdTreeConfig make(float traversal, float intersection, float bonus, bool bonus_all, int leaf_triangles) {
+  KdTreeConfig c;
+  c.traversal_cost = traversal;
+  c.intersection_cost = intersection;
+  c.empty_bonus = bonus;
+  c.bonus_includes_traversal = bonus_all;
+  c.leaf_triangles = leaf_triangles;
+  return c;
+}
+
+const Preset kPresets[] = {
+    {"default", make(15, 20, 0.2f, true, 0)},
+    {"wald-havran", make(15, 20, 0.2f, true, 0)},
+    {"pbrt", make(1, 80, 0.5f, false, 1)},
+    {"paper", make(15, 20, 0.2f, true, 0)},
+};
+
+}  // namespace
+
+std::vector<std::string> kdtree_preset_names() {
+  std::vector<std::string> names;
+  for (const Preset& p : kPresets) names.emplace_back(p.name);
+  return names;
+}
+
+KdTreeConfig kdtree_preset(const std::string& name) {
+  for (const Preset& p : kPresets)
+    if (name == p.name) return p.config;
+  std::string known;
+  for (const std::string& n : kdtree_preset_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("unknown kd-tree preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace lvbrt
