@@ -7,6 +7,12 @@ namespace lvbrt::cli {
 /// `lvbrt info SCENE`: what a scene holds.
 void register_info(CLI::App& app);
 
+/// `lvbrt render SCENE -o out.png`: the Whitted renderer.
+void register_render(CLI::App& app);
+
+/// `lvbrt lvb SCENE`: the LVB preprocess report.
+void register_lvb(CLI::App& app);
+
 /// `lvbrt bench accel SCENE`: kd-tree against Embree.
 void register_bench(CLI::App& app);
 

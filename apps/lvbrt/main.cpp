@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   lvbrt::cli::register_info(app);
+  lvbrt::cli::register_render(app);
+  lvbrt::cli::register_lvb(app);
   lvbrt::cli::register_bench(app);
   lvbrt::cli::register_sim_mem(app);
   return lvbrt::cli::run_main(app, argc, argv);

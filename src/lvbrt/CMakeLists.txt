@@ -29,6 +29,11 @@ lvbrt_add_module(accel
   DEPENDS geometry
   LIBS PRIVATE embree)
 
+# lvb: light visibility bits over the kd-tree (uses accel and scene).
+lvbrt_add_module(lvb
+  SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp
+  DEPENDS accel scene)
+
 # render: rays, shading, images (uses accel and scene; never sim).
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp
@@ -39,4 +44,4 @@ add_subdirectory(sim)
 
 # Everything the library offers, for the CLI, tests and benchmarks.
 add_library(lvbrt INTERFACE)
-target_link_libraries(lvbrt INTERFACE lvbrt_io lvbrt_accel lvbrt_render lvbrt_sim)
+target_link_libraries(lvbrt INTERFACE lvbrt_io lvbrt_accel lvbrt_lvb lvbrt_render lvbrt_sim)

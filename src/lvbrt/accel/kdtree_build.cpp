@@ -7,6 +7,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 
@@ -98,6 +99,11 @@ class KdTreeBuilder {
       top = build(std::move(root), bounds, 0, 0);
     }
     root_area_ = bounds.empty() ? 0 : surface_area(bounds.extent());
+    const std::size_t node_count = 2 * leaf_count_.load() + 1;
+    tree_.nodes_.reserve(node_count);
+    tree_.leaf_of_node_.reserve(node_count);
+    tree_.leaves_.reserve(leaf_count_.load() + 1);
+    tree_.indices_.reserve(reference_count_.load());
     flatten(*top);
     float max_abs = 0;
     if (!bounds.empty())
@@ -156,13 +162,15 @@ class KdTreeBuilder {
     return best;
   }
 
-  std::unique_ptr<BuildNode> make_leaf(const Events& ev, const Aabbf& cell, int depth) const {
+  std::unique_ptr<BuildNode> make_leaf(const Events& ev, const Aabbf& cell, int depth) {
     auto leaf = std::make_unique<BuildNode>();
     leaf->cell = cell;
     leaf->depth = static_cast<std::uint32_t>(depth);
     for (const Event& e : ev[0])
       if (e.type != kEnd) leaf->triangles.push_back(e.tri);
     std::sort(leaf->triangles.begin(), leaf->triangles.end());
+    leaf_count_.fetch_add(1, std::memory_order_relaxed);
+    reference_count_.fetch_add(leaf->triangles.size(), std::memory_order_relaxed);
     // The events are the clipped extents, so their extremes are the tight box.
     for (int k = 0; k < 3; ++k)
       if (!ev[k].empty()) {
@@ -229,14 +237,6 @@ class KdTreeBuilder {
     }
     for (const Event& e : ev[k])
       if (e.type == kStart && side[e.tri] == kBoth) straddling.push_back(e.tri);
-    for (int a = 0; a < 3; ++a) {
-      left[a].reserve(ev[a].size() / 2 + straddling.size() * 2);
-      right[a].reserve(ev[a].size() / 2 + straddling.size() * 2);
-      for (const Event& e : ev[a]) {
-        if (side[e.tri] == kLeftOnly) left[a].push_back(e);
-        else if (side[e.tri] == kRightOnly) right[a].push_back(e);
-      }
-    }
     Events new_left, new_right;
     for (std::uint32_t t : straddling) {
       const Aabbf lb = clipped_bounds(tree_.triangles_[t], left_cell);
@@ -245,6 +245,18 @@ class KdTreeBuilder {
       if (!rb.empty()) add_events(new_right, t, rb);
     }
     for (int a = 0; a < 3; ++a) {
+      // Exact sizes up front: large event arrays are the bulk of the build's allocations.
+      std::size_t nl = 0, nr = 0;
+      for (const Event& e : ev[a]) {
+        nl += side[e.tri] == kLeftOnly;
+        nr += side[e.tri] == kRightOnly;
+      }
+      left[a].reserve(nl + new_left[a].size());
+      right[a].reserve(nr + new_right[a].size());
+      for (const Event& e : ev[a]) {
+        if (side[e.tri] == kLeftOnly) left[a].push_back(e);
+        else if (side[e.tri] == kRightOnly) right[a].push_back(e);
+      }
       merge_into(left[a], new_left[a]);
       merge_into(right[a], new_right[a]);
     }
@@ -294,6 +306,7 @@ class KdTreeBuilder {
   double root_area_ = 0;
   double sah_cost_ = 0;
   tbb::enumerable_thread_specific<std::vector<std::uint8_t>> side_of_;
+  std::atomic<std::size_t> leaf_count_{0}, reference_count_{0};  // for reserving the arrays
 };
 
 KdTree KdTree::build(std::span<const TriangleVertices> triangles, const KdTreeConfig& config) {

@@ -38,7 +38,7 @@ const Preset kPresets[] = {
     {"default", make(15, 20, 0.2f, true, 0)},
     {"wald-havran", make(15, 20, 0.2f, true, 0)},
     {"pbrt", make(1, 80, 0.5f, false, 1)},
-    {"paper", make(15, 20, 0.2f, true, 0)},
+    {"paper", make(1, 80, 0.5f, false, 3)},
 };
 
 }  // namespace

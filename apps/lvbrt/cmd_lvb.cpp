@@ -1,0 +1,99 @@
+// `lvbrt lvb SCENE`: the LVB preprocess and its per-light leaf-culling table (the paper's Table 4).
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "kd_options.h"
+#include "lvbrt/lvb/lvb_builder.h"
+
+namespace lvbrt::cli {
+namespace {
+
+struct LvbArgs {
+  SceneArgs scene;
+  KdArgs kd;
+  std::string bounds = "cell";
+  bool reference = false;
+  bool json = false;
+};
+
+void run_lvb(const LvbArgs& args) {
+  const LvbBounds bounds = parse_lvb_bounds(args.bounds);
+  const LoadedScene loaded = load(args.scene);
+  const Scene& scene = loaded.scene;
+  const KdTree tree = KdTree::build(scene.triangle_vertices(), kd_config(args.kd));
+  std::vector<Vec3d> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+
+  const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
+  std::optional<LvbResult> ref;
+  if (args.reference) {
+    ref = compute_lvb(tree, lights, {bounds, LvbMethod::kReference});
+    if (!(ref->table == hier.table)) throw std::runtime_error("reference and hierarchical LVB bits differ (a bug)");
+  }
+  const std::size_t all = tree.leaves().size(), nonempty = hier.nonempty_leaves;
+
+  if (args.json) {
+    nlohmann::json j = {{"scene", scene.source}, {"bounds", to_string(bounds)}, {"kd_preset", args.kd.preset},
+                        {"triangles", scene.triangles.size()}, {"leaves", all}, {"nonempty_leaves", nonempty},
+                        {"lights", lights.size()}, {"margin", hier.margin}, {"memory_bytes", hier.table.memory_bytes()},
+                        {"kd_build_seconds", tree.stats().build_seconds},
+                        {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}};
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+      const LvbLightStats& s = hier.per_light[l];
+      j["per_light"].push_back({{"light", l},
+                                {"position", {lights[l].x, lights[l].y, lights[l].z}},
+                                {"culled_leaves", s.culled_leaves},
+                                {"culled_of_nonempty", double(s.culled_leaves) / double(std::max<std::size_t>(nonempty, 1))},
+                                {"culled_of_all", double(s.culled_leaves) / double(std::max<std::size_t>(all, 1))},
+                                {"frustum_cases", {s.frustum_cases[0], s.frustum_cases[1], s.frustum_cases[2], s.frustum_cases[3]}},
+                                {"box_tests_hierarchical", s.box_tests},
+                                {"candidates_reference", ref ? nlohmann::json(ref->per_light[l].candidates) : nlohmann::json(nullptr)}});
+    }
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %zu lights; %s bounds\n",
+              scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty, lights.size(),
+              to_string(bounds));
+  std::printf("%5s %10s %9s %9s   %-27s %12s %s\n", "light", "culled", "/nonempty", "/all", "frustums 0/1/2/3",
+              "box tests", ref ? "candidates (reference)" : "");
+  for (std::size_t l = 0; l < lights.size(); ++l) {
+    const LvbLightStats& s = hier.per_light[l];
+    char cases[64];
+    std::snprintf(cases, sizeof cases, "%llu/%llu/%llu/%llu", (unsigned long long)s.frustum_cases[0],
+                  (unsigned long long)s.frustum_cases[1], (unsigned long long)s.frustum_cases[2],
+                  (unsigned long long)s.frustum_cases[3]);
+    std::printf("%5zu %10llu %8.2f%% %8.2f%%   %-27s %12llu", l, (unsigned long long)s.culled_leaves,
+                100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(nonempty, 1)),
+                100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(all, 1)), cases,
+                (unsigned long long)s.box_tests);
+    if (ref) std::printf(" %llu", (unsigned long long)ref->per_light[l].candidates);
+    std::printf("\n");
+  }
+  std::printf("preprocess: hierarchical %.3f s", hier.seconds);
+  if (ref) std::printf(", reference %.3f s (%.1fx), bits identical", ref->seconds, ref->seconds / std::max(hier.seconds, 1e-9));
+  std::printf("; %zu bytes of bits; margin %.3g\n", hier.table.memory_bytes(), hier.margin);
+}
+
+}  // namespace
+
+void register_lvb(CLI::App& app) {
+  auto args = std::make_shared<LvbArgs>();
+  CLI::App* cmd = app.add_subcommand("lvb", "Compute light visibility bits and report leaf culling per light");
+  add_scene_options(*cmd, args->scene);
+  add_kd_options(*cmd, args->kd);
+  cmd->add_option("--lvb-bounds", args->bounds, "Leaf box: cell (the paper) or tight")->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  cmd->add_flag("--reference", args->reference, "Also run the paper's O(n^2) reference loop, time it and check the bits agree");
+  cmd->add_flag("--json", args->json, "Print JSON on stdout");
+  cmd->callback([args] { run_lvb(*args); });
+}
+
+}  // namespace lvbrt::cli

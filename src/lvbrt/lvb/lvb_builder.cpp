@@ -1,0 +1,141 @@
+#include "lvbrt/lvb/lvb_builder.h"
+
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lvbrt/base/error.h"
+#include "lvbrt/base/stopwatch.h"
+#include "lvbrt/lvb/shaft.h"
+
+namespace lvbrt {
+namespace {
+
+Aabbd to_double(const Aabbf& b) { return {Vec3d(b.lo), Vec3d(b.hi)}; }
+
+Aabbd box_of(const KdLeaf& leaf, LvbBounds bounds) {
+  return to_double(bounds == LvbBounds::kCell ? leaf.cell : leaf.tight);
+}
+
+struct Counters {
+  std::vector<LvbLightStats> per_light;
+};
+
+// The paper's loop: every other non-empty leaf, candidate filter first.
+bool blocked_reference(const KdTree& tree, const std::vector<std::uint32_t>& nonempty, std::uint32_t self,
+                       const Shaft& shaft, LvbBounds bounds, LvbLightStats& stats) {
+  const auto& leaves = tree.leaves();
+  for (std::uint32_t other : nonempty) {
+    if (other == self) continue;
+    const Aabbd box = box_of(leaves[other], bounds);
+    if (!shaft.candidate(box)) continue;
+    ++stats.candidates;
+    ++stats.box_tests;
+    if (shaft.may_intersect(box)) return true;
+  }
+  return false;
+}
+
+// Walks the tree against the shaft, pruning subtrees whose cell misses it. A leaf's box lies
+// inside every ancestor cell and both tests are monotone in the box, so this finds a blocker
+// exactly when the reference loop does.
+bool blocked_hierarchical(const KdTree& tree, std::uint32_t self, const Shaft& shaft, LvbBounds bounds,
+                          LvbLightStats& stats) {
+  struct Entry {
+    std::uint32_t node;
+    Aabbf cell;
+  };
+  Entry stack[128];
+  int sp = 0;
+  stack[sp++] = {0, tree.bounds()};
+  const auto& nodes = tree.nodes();
+  while (sp > 0) {
+    const Entry e = stack[--sp];
+    const Aabbd cell = to_double(e.cell);
+    if (!shaft.candidate(cell) || !shaft.may_intersect(cell)) continue;
+    const KdNode& n = nodes[e.node];
+    if (n.is_leaf()) {
+      const std::uint32_t id = tree.leaf_id(e.node);
+      if (id == self || n.triangle_count() == 0) continue;
+      const Aabbd box = box_of(tree.leaves()[id], bounds);
+      ++stats.box_tests;
+      if (shaft.candidate(box) && shaft.may_intersect(box)) return true;
+      continue;
+    }
+    Entry below{e.node + 1, e.cell}, above{n.above_child(), e.cell};
+    below.cell.hi[n.axis()] = n.split();
+    above.cell.lo[n.axis()] = n.split();
+    stack[sp++] = above;
+    stack[sp++] = below;
+  }
+  return false;
+}
+
+}  // namespace
+
+LvbBounds parse_lvb_bounds(const std::string& name) {
+  if (name == "cell") return LvbBounds::kCell;
+  if (name == "tight") return LvbBounds::kTight;
+  throw InputError("unknown LVB bounds '" + name + "' (expected cell or tight)");
+}
+
+const char* to_string(LvbBounds b) { return b == LvbBounds::kCell ? "cell" : "tight"; }
+
+double lvb_margin(const KdTree& tree) {
+  double max_abs = 0;
+  const Aabbf& b = tree.bounds();
+  if (!b.empty())
+    for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, double(std::abs(b.lo[k])), double(std::abs(b.hi[k]))});
+  return std::max(double(tree.confirm_tolerance()), 1e-6 * max_abs);
+}
+
+LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const LvbOptions& options) {
+  Stopwatch clock;
+  LvbResult result;
+  result.margin = lvb_margin(tree);
+  const auto& leaves = tree.leaves();
+  result.table = LvbTable(leaves.size(), lights.size());
+  std::vector<std::uint32_t> nonempty;
+  for (std::uint32_t i = 0; i < leaves.size(); ++i)
+    if (leaves[i].count > 0) nonempty.push_back(i);
+  result.nonempty_leaves = nonempty.size();
+
+  // Counters are sums of integers: per-thread partial sums combine to the same totals in any order.
+  tbb::combinable<Counters> partial([&] { return Counters{std::vector<LvbLightStats>(lights.size())}; });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nonempty.size(), 64), [&](const auto& range) {
+    Counters& c = partial.local();
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      const std::uint32_t id = nonempty[i];
+      const Aabbd box = box_of(leaves[id], options.bounds);
+      for (std::size_t l = 0; l < lights.size(); ++l) {
+        LvbLightStats& s = c.per_light[l];
+        const Shaft shaft(lights[l], box, result.margin);
+        ++s.frustum_cases[shaft.frustum_count()];
+        bool blocked = true;
+        if (!shaft.light_inside())
+          blocked = options.method == LvbMethod::kReference
+                        ? blocked_reference(tree, nonempty, id, shaft, options.bounds, s)
+                        : blocked_hierarchical(tree, id, shaft, options.bounds, s);
+        result.table.set(id, l, blocked);  // rows are per leaf: no two threads share a word
+        s.culled_leaves += !blocked;
+      }
+    }
+  });
+  result.per_light.assign(lights.size(), LvbLightStats{});
+  partial.combine_each([&](const Counters& c) {
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+      LvbLightStats& t = result.per_light[l];
+      const LvbLightStats& s = c.per_light[l];
+      t.culled_leaves += s.culled_leaves;
+      t.candidates += s.candidates;
+      t.box_tests += s.box_tests;
+      for (int k = 0; k < 4; ++k) t.frustum_cases[k] += s.frustum_cases[k];
+    }
+  });
+  result.seconds = clock.seconds();
+  return result;
+}
+
+}  // namespace lvbrt

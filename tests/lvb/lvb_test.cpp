@@ -1,0 +1,312 @@
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
+#include "lvbrt/accel/clip.h"
+#include "lvbrt/io/scene_loader.h"
+#include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/lvb/shaft.h"
+#include "lvbrt/scene/scene.h"
+#include "support/test_scenes.h"
+
+namespace lvbrt {
+namespace {
+
+#ifdef NDEBUG
+constexpr int kScale = 1;
+#else
+constexpr int kScale = 4;
+#endif
+
+const Aabbd kUnit{{0, 0, 0}, {1, 1, 1}};
+
+Aabbd box(Vec3d lo, Vec3d hi) { return {lo, hi}; }
+
+// --- The shaft: frustum cases of Table 1 and the inclusion test ------------------------------
+
+TEST(Shaft, FrustumCountFollowsTheSlabTests) {
+  EXPECT_EQ(Shaft({0.5, 0.5, 0.5}, kUnit, 0).frustum_count(), 0);  // inside
+  EXPECT_TRUE(Shaft({0.5, 0.5, 0.5}, kUnit, 0).light_inside());
+  EXPECT_EQ(Shaft({0.5, 0.5, 3}, kUnit, 0).frustum_count(), 1);    // facing a face
+  EXPECT_EQ(Shaft({3, 0.5, 3}, kUnit, 0).frustum_count(), 2);      // beside an edge
+  EXPECT_EQ(Shaft({3, -2, 3}, kUnit, 0).frustum_count(), 3);       // beside a corner
+}
+
+TEST(Shaft, LightsOnFaceEdgeAndCornerPlanesCountAsInsideThoseSlabs) {
+  // Slabs are closed: a light in the plane z = 1 of the top face is inside the z slab.
+  EXPECT_EQ(Shaft({0.5, 0.5, 1}, kUnit, 0).frustum_count(), 0);    // on the top face itself
+  EXPECT_EQ(Shaft({3, 0.5, 1}, kUnit, 0).frustum_count(), 1);      // in the top face's plane, beside
+  EXPECT_EQ(Shaft({1, 1, 3}, kUnit, 0).frustum_count(), 1);        // above a vertical edge line
+  EXPECT_EQ(Shaft({1, 1, 1}, kUnit, 0).frustum_count(), 0);        // on a corner
+  EXPECT_EQ(Shaft({3, 1, 1}, kUnit, 0).frustum_count(), 1);        // on the corner's planes, beside
+  // A margin widens the box: a light just outside counts as inside.
+  EXPECT_EQ(Shaft({0.5, 0.5, 1 + 1e-9}, kUnit, 1e-6).frustum_count(), 0);
+}
+
+TEST(Shaft, BoxesBetweenLightAndLeafAreFoundOthersAreNot) {
+  const Shaft face({0.5, 0.5, 5}, kUnit, 0);
+  EXPECT_TRUE(face.may_intersect(box({0.4, 0.4, 2}, {0.6, 0.6, 2.1})));    // straight between
+  EXPECT_TRUE(face.may_intersect(box({0.9, 0.9, 1.5}, {2, 2, 1.6})));      // partly inside
+  EXPECT_FALSE(face.may_intersect(box({2, 2, 1.5}, {3, 3, 1.6})));         // beside the shaft
+  EXPECT_FALSE(face.may_intersect(box({0, 0, -2}, {1, 1, -1})));           // behind the leaf
+  EXPECT_FALSE(face.may_intersect(box({0.4, 0.4, 6}, {0.6, 0.6, 7})));     // beyond the light
+  EXPECT_TRUE(face.candidate(box({0.4, 0.4, 2}, {0.6, 0.6, 2.1})));
+  EXPECT_FALSE(face.candidate(box({0.4, 0.4, 6}, {0.6, 0.6, 7})));
+  // Edge case (two frustums): light at (3, 0.5, 3) sees the +x and +z faces.
+  const Shaft edge({3, 0.5, 3}, kUnit, 0);
+  EXPECT_TRUE(edge.may_intersect(box({1.9, 0.45, 1.9}, {2.1, 0.55, 2.1})));  // on the diagonal
+  EXPECT_TRUE(edge.may_intersect(box({1.2, 0.4, 0.2}, {1.3, 0.6, 0.3})));    // near the +x face, low
+  EXPECT_FALSE(edge.may_intersect(box({-1, 0.4, 2}, {-0.5, 0.6, 2.5})));     // over the far edge
+  // Corner case (three frustums).
+  const Shaft corner({3, 3, 3}, kUnit, 0);
+  EXPECT_EQ(corner.frustum_count(), 3);
+  EXPECT_TRUE(corner.may_intersect(box({1.5, 1.5, 1.5}, {1.6, 1.6, 1.6})));
+  EXPECT_FALSE(corner.may_intersect(box({-2, -2, -2}, {-1, -1, -1})));
+  // A face-sharing neighbour on the light's side always blocks (cell bounds, lvb-method.md §5.2).
+  EXPECT_TRUE(face.may_intersect(box({0, 0, 1}, {1, 1, 2})));
+}
+
+// --- End to end on small scenes -------------------------------------------------------------
+
+std::vector<TriangleVertices> two_triangles() {
+  return {{{-0.2f, -0.2f, 0}, {0.2f, -0.2f, 0.1f}, {0, 0.2f, 0}},      // 0: lower
+          {{-1.0f, -1.0f, 5}, {1.0f, -1.0f, 5.1f}, {0, 1.0f, 5}},       // 1: above it, covering it
+          {{20, 20, -3}, {20.1f, 20, -3}, {20, 20.1f, -3}}};       // 2: far away, widens the root
+}
+
+std::uint32_t leaf_of_triangle(const KdTree& tree, std::uint32_t tri) {
+  for (std::uint32_t i = 0; i < tree.leaves().size(); ++i) {
+    const KdLeaf& l = tree.leaves()[i];
+    for (std::uint32_t k = l.first; k < l.first + l.count; ++k)
+      if (tree.triangle_indices()[k] == tri && l.count == 1) return i;  // alone in its leaf
+  }
+  return kNoHit;
+}
+
+TEST(Lvb, KnownBitsForAnOccluderAboveASurface) {
+  const auto tris = two_triangles();
+  KdTreeConfig config;
+  config.max_leaf_triangles = 1;  // force the two triangles apart
+  const KdTree tree = KdTree::build(tris, config);
+  const std::vector<Vec3d> lights = {{0, 0, 10}, {0, 0, -10}, {0, 0, 2}};
+  const std::uint32_t low = leaf_of_triangle(tree, 0), high = leaf_of_triangle(tree, 1);
+  ASSERT_NE(low, kNoHit);
+  ASSERT_NE(high, kNoHit);
+  const LvbResult r = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical});
+  EXPECT_TRUE(r.table.bit(low, 0));    // the upper triangle's leaf lies between
+  EXPECT_FALSE(r.table.bit(high, 0));  // nothing above the upper triangle
+  EXPECT_FALSE(r.table.bit(low, 1));   // a light below: nothing in between
+  EXPECT_TRUE(r.table.bit(high, 1));
+  EXPECT_FALSE(r.table.bit(low, 2));   // a light between the two sees both
+  EXPECT_FALSE(r.table.bit(high, 2));
+}
+
+std::vector<TriangleVertices> random_scene(std::mt19937_64& rng, std::size_t n, double offset, float size) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<TriangleVertices> tris;
+  const Vec3f o{float(offset), float(-offset), float(offset * 0.5)};
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3f c = Vec3f{u(rng), u(rng), u(rng)} * float(1 + offset * 1e-6) + o;
+    const auto corner = [&] { return c + Vec3f{u(rng), u(rng), u(rng)} * size; };
+    tris.push_back({corner(), corner(), corner()});
+  }
+  return tris;
+}
+
+std::vector<Vec3d> random_lights(std::mt19937_64& rng, const Aabbf& b, std::size_t n) {
+  std::uniform_real_distribution<double> u(-0.5, 1.5);  // inside and around the scene
+  std::vector<Vec3d> lights;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3d p;
+    for (int k = 0; k < 3; ++k) p[k] = b.lo[k] + u(rng) * (double(b.hi[k]) - b.lo[k]);
+    lights.push_back(p);
+  }
+  return lights;
+}
+
+TEST(Lvb, ReferenceAndHierarchicalAgreeOnRandomScenes) {
+  std::mt19937_64 rng(2024);
+  std::size_t culled = 0, total = 0;
+  for (int scene = 0; scene < 200 / kScale; ++scene) {
+    const std::size_t n = 20 + rng() % 300;
+    const auto tris = random_scene(rng, n, 0, 0.05f + 0.3f * float(rng() % 4) / 4);
+    KdTreeConfig config = kdtree_preset(scene % 2 ? "paper" : "default");
+    const KdTree tree = KdTree::build(tris, config);
+    const auto lights = random_lights(rng, tree.bounds(), 1 + rng() % 5);
+    for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
+      const LvbResult ref = compute_lvb(tree, lights, {bounds, LvbMethod::kReference});
+      const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
+      ASSERT_EQ(ref.table, hier.table) << "scene " << scene << " bounds " << to_string(bounds);
+      for (std::size_t l = 0; l < lights.size(); ++l) {
+        ASSERT_EQ(ref.per_light[l].culled_leaves, hier.per_light[l].culled_leaves);
+        culled += ref.per_light[l].culled_leaves;
+        total += ref.nonempty_leaves;
+      }
+    }
+  }
+  EXPECT_GT(culled, total / 100) << "the random scenes should cull something";
+  EXPECT_LT(culled, total);
+}
+
+// Bit 0 means: from no point of the leaf's triangles is the light blocked by a triangle of
+// another leaf. Checked by brute force on points sampled on each culled leaf's triangles.
+void expect_conservative(const KdTree& tree, std::span<const Vec3d> lights, LvbBounds bounds, std::mt19937_64& rng,
+                         std::size_t* culled_out = nullptr) {
+  const LvbResult r = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
+  const auto& tris = tree.triangles();
+  std::uniform_real_distribution<double> u(0, 1);
+  std::size_t culled = 0;
+  for (std::uint32_t id = 0; id < tree.leaves().size(); ++id) {
+    const KdLeaf& leaf = tree.leaves()[id];
+    if (leaf.count == 0) continue;
+    const std::span<const std::uint32_t> own(tree.triangle_indices().data() + leaf.first, leaf.count);
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+      if (r.table.bit(id, l)) continue;
+      ++culled;
+      for (std::uint32_t t : own) {
+        // Points of the triangle inside this leaf's cell: corners of the clipped polygon and
+        // random interior combinations of them.
+        std::array<Vec3d, 9> poly;
+        const std::size_t m = clip_triangle(tris[t], Aabbd{Vec3d(leaf.cell.lo), Vec3d(leaf.cell.hi)}, poly);
+        for (int s = 0; s < 6 && m > 0; ++s) {
+          Vec3d x = poly[s % m];
+          if (s >= 3) {
+            const double a = u(rng), b = u(rng) * (1 - a);
+            x = poly[0] * (1 - a - b) + poly[(s - 2) % m] * a + poly[(s - 1) % m] * b;
+          }
+          Ray ray;
+          ray.org = Vec3f(x);
+          ray.dir = Vec3f(lights[l] - x);
+          ray.tmin = 1e-4f;
+          ray.tmax = 1 - 1e-4f;
+          const WatertightRay w(ray);
+          for (std::uint32_t other = 0; other < tris.size(); ++other) {
+            if (std::find(own.begin(), own.end(), other) != own.end()) continue;  // intra-leaf: exact mode's job
+            TriangleHit h;
+            ASSERT_FALSE(intersect_watertight(w, tris[other], ray.tmin, ray.tmax, h))
+                << "leaf " << id << " light " << l << " culled but triangle " << other << " blocks";
+          }
+        }
+      }
+    }
+  }
+  if (culled_out) *culled_out += culled;
+}
+
+TEST(Lvb, CulledLeavesAreNeverShadowedByOtherLeaves) {
+  std::mt19937_64 rng(7);
+  std::size_t culled = 0;
+  for (int scene = 0; scene < 20 / kScale; ++scene) {
+    const auto tris = random_scene(rng, 60 + rng() % 60, 0, 0.15f);
+    const KdTree tree = KdTree::build(tris);
+    const auto lights = random_lights(rng, tree.bounds(), 3);
+    for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) expect_conservative(tree, lights, b, rng, &culled);
+  }
+  EXPECT_GT(culled, 20u);
+}
+
+TEST(Lvb, ConservativeAtLargeOffsetsAndForThinBoxes) {
+  std::mt19937_64 rng(99);
+  std::size_t culled = 0;
+  for (double offset : {1e4, 1e5, 1e6}) {
+    SCOPED_TRACE(offset);
+    auto tris = random_scene(rng, 80, offset, 0.2f);
+    // Very thin boxes: triangles flattened onto axis planes.
+    for (std::size_t i = 0; i < tris.size(); i += 3) tris[i].b.z = tris[i].c.z = tris[i].a.z;
+    const KdTree tree = KdTree::build(tris);
+    const auto lights = random_lights(rng, tree.bounds(), 3);
+    for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
+      const LvbResult ref = compute_lvb(tree, lights, {b, LvbMethod::kReference});
+      const LvbResult hier = compute_lvb(tree, lights, {b, LvbMethod::kHierarchical});
+      ASSERT_EQ(ref.table, hier.table);
+      expect_conservative(tree, lights, b, rng, &culled);
+    }
+  }
+  EXPECT_GT(culled, 0u);
+}
+
+TEST(Lvb, SixtyFourAndMoreLightsPackAcrossWords) {
+  std::mt19937_64 rng(5);
+  const auto tris = random_scene(rng, 200, 0, 0.1f);
+  const KdTree tree = KdTree::build(tris);
+  const auto lights = random_lights(rng, tree.bounds(), 70);
+  const LvbResult all = compute_lvb(tree, lights, {});
+  EXPECT_EQ(all.table.words_per_leaf(), 2u);
+  EXPECT_EQ(all.table.memory_bytes(), tree.leaves().size() * 16);
+  for (std::size_t l : {0u, 63u, 64u, 69u}) {
+    const LvbResult one = compute_lvb(tree, std::span(&lights[l], 1), {});
+    for (std::uint32_t id = 0; id < tree.leaves().size(); ++id) ASSERT_EQ(all.table.bit(id, l), one.table.bit(id, 0));
+  }
+}
+
+TEST(Lvb, IdenticalForAnyThreadCount) {
+  std::mt19937_64 rng(6);
+  const auto tris = random_scene(rng, 2000, 0, 0.05f);
+  const KdTree tree = KdTree::build(tris);
+  const auto lights = random_lights(rng, tree.bounds(), 4);
+  const LvbResult a = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical});
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const LvbResult b = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical});
+  EXPECT_EQ(a.table, b.table);
+  for (std::size_t l = 0; l < lights.size(); ++l) EXPECT_EQ(a.per_light[l].box_tests, b.per_light[l].box_tests);
+}
+
+TEST(Lvb, BoundsNames) {
+  EXPECT_EQ(parse_lvb_bounds("cell"), LvbBounds::kCell);
+  EXPECT_EQ(parse_lvb_bounds("tight"), LvbBounds::kTight);
+  EXPECT_THROW(parse_lvb_bounds("loose"), InputError);
+}
+
+// Reference and hierarchical on the shared and builtin scenes, with a coarse tree so the
+// O(n^2) reference stays quick.
+std::uint64_t shared_scene_agreement(const std::string& spec) {
+  Diagnostics diag;
+  const Scene scene = snapshot(load_scene(spec, {}, diag), 0);
+  KdTreeConfig config = kdtree_preset("paper");
+#ifdef NDEBUG
+  config.max_depth = 19;
+#else
+  config.max_depth = 14;
+#endif
+  const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
+  std::vector<Vec3d> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  std::uint64_t total = 0;
+  for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
+    const LvbResult ref = compute_lvb(tree, lights, {b, LvbMethod::kReference});
+    const LvbResult hier = compute_lvb(tree, lights, {b, LvbMethod::kHierarchical});
+    EXPECT_EQ(ref.table, hier.table) << spec << " " << to_string(b);
+    std::uint64_t culled = 0;
+    for (const auto& s : hier.per_light) culled += s.culled_leaves;
+    std::printf("%s %s: %zu leaves (%zu non-empty), culled leaf-lights %llu, reference %.2f s, hierarchical %.3f s\n",
+                spec.c_str(), to_string(b), tree.leaves().size(), hier.nonempty_leaves,
+                static_cast<unsigned long long>(culled), ref.seconds, hier.seconds);
+    total += culled;
+  }
+  return total;
+}
+
+TEST(LvbSharedScenes, Kitchen) {
+  LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen.aff");
+  shared_scene_agreement(path.string());
+}
+TEST(LvbSharedScenes, RobotsPaper) {
+  LVBRT_REQUIRE_SCENE(path, "bart/robots/robots_paper.aff");
+  // Robots' axis lights cull a large share of leaves (the paper's Table 4: ~58%).
+  EXPECT_GT(shared_scene_agreement(path.string()), 0u);
+}
+TEST(LvbSharedScenes, BunnyAff) {
+  LVBRT_REQUIRE_SCENE(path, "stanford-bunny/bunny.aff");
+  shared_scene_agreement(path.string());
+}
+TEST(LvbSharedScenes, Builtins) {
+  shared_scene_agreement("builtin:city");
+  shared_scene_agreement("builtin:cornell");
+}
+
+}  // namespace
+}  // namespace lvbrt
