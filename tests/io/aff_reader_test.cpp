@@ -114,7 +114,9 @@ TEST(AffBadInput, ErrorsInsideIncludesNameTheIncludedFile) {
     } catch (const InputError& e) {
       EXPECT_EQ(std::filesystem::path(e.loc().file).filename(), c.file);
       EXPECT_EQ(e.loc().line, c.line);
-      if (*c.message) EXPECT_EQ(e.message(), c.message);
+      if (*c.message) {
+        EXPECT_EQ(e.message(), c.message);
+      }
     }
   }
 }

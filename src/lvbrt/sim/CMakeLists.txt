@@ -1,3 +1,25 @@
-# Hardware simulator modules. Placeholder until the memory system lands.
+# Hardware simulator (tni-simulator.md §2): one static library per layer, linked only to what
+# it may use (style-examples.md §6): core <- dram, core <- cache, {cache, dram} <- memsys.
+lvbrt_add_module(sim_core
+  SOURCES core/engine.cpp core/stats.cpp
+  DEPENDS base
+  LIBS PUBLIC nlohmann_json::nlohmann_json)
+
+# sim/dram sees sim/core only: no ray or cache types.
+lvbrt_add_module(sim_dram
+  SOURCES dram/dram_timing.cpp dram/address_map.cpp dram/scheduler.cpp dram/dram_channel.cpp dram/dram.cpp
+  DEPENDS sim_core)
+
+# sim/cache talks to memory through sim/core's MemoryPort, never to sim/dram directly.
+lvbrt_add_module(sim_cache
+  SOURCES cache/cache_config.cpp cache/tag_array.cpp cache/l1_cache.cpp cache/l2_cache.cpp
+  DEPENDS sim_core)
+
+# The assembled memory system: configuration (TOML), wiring, traces and the trace front end.
+lvbrt_add_module(sim_memsys
+  SOURCES memsys/memory_config.cpp memsys/memory_system.cpp memsys/trace.cpp memsys/trace_replay.cpp
+  DEPENDS sim_cache sim_dram
+  LIBS PRIVATE tomlplusplus::tomlplusplus)
+
 add_library(lvbrt_sim INTERFACE)
-target_link_libraries(lvbrt_sim INTERFACE lvbrt_base)
+target_link_libraries(lvbrt_sim INTERFACE lvbrt_sim_core lvbrt_sim_dram lvbrt_sim_cache lvbrt_sim_memsys)

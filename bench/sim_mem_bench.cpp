@@ -1,0 +1,46 @@
+// Simulated memory requests per host second (issue 6 target: >= 20 M/s on one core) for the
+// synthetic stream and random traces through the default memory system (Table 2 caches,
+// 8 x GDDR3). Run: build/bench/lvbrt_bench_sim_mem --benchmark_counters_tabular=true
+
+#include <benchmark/benchmark.h>
+
+#include "lvbrt/sim/memsys/trace_replay.h"
+
+namespace {
+
+using namespace lvbrt::sim;
+
+std::vector<TraceEntry> make(const char* kind, std::uint64_t count) {
+  SyntheticOptions o;
+  o.kind = kind;
+  o.count = count;
+  return make_synthetic(o);
+}
+
+void replay(benchmark::State& state, const char* kind) {
+  const auto trace = make(kind, static_cast<std::uint64_t>(state.range(0)));
+  const MemoryConfig cfg;
+  double cycles = 0, l1_hit = 0, gbps = 0;
+  for (auto _ : state) {
+    const ReplayRun run = run_replay(cfg, trace);
+    cycles = static_cast<double>(run.result.core_cycles);
+    l1_hit = run.stats["l1"]["trv"]["hit_rate"].get<double>();
+    gbps = run.stats["dram"]["total"]["bandwidth_gbps"].get<double>();
+    benchmark::DoNotOptimize(run.result.end_ps);
+  }
+  state.counters["req_per_s"] =
+      benchmark::Counter(static_cast<double>(trace.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["sim_cycles"] = cycles;
+  state.counters["l1_trv_hit"] = l1_hit;
+  state.counters["dram_GBps"] = gbps;
+}
+
+void BM_SimMemStream(benchmark::State& s) { replay(s, "stream"); }
+void BM_SimMemRandom(benchmark::State& s) { replay(s, "random"); }
+
+BENCHMARK(BM_SimMemStream)->Arg(1 << 20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimMemRandom)->Arg(1 << 18)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,134 @@
+#include "lvbrt/sim/cache/l2_cache.h"
+
+#include <algorithm>
+#include <cassert>
+#include <ostream>
+
+#include "lvbrt/sim/core/engine.h"
+
+namespace lvbrt::sim {
+
+L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, CacheCounters counters,
+                 MemoryPort& memory, Cycle hop_latency)
+    : Component(std::move(name), clock),
+      config_(config),
+      c_(counters),
+      memory_(memory),
+      client_(memory.add_client(*this)),
+      response_delay_(config.geometry.hit_latency + hop_latency),
+      tags_(config.geometry.sets(), config.geometry.ways),
+      mshr_(config.mshrs, config.mshr_merge),
+      to_memory_(config.mshrs, std::max<Cycle>(1, config.geometry.hit_latency)),
+      returns_(config.mshrs, 1) {
+  returns_.set_consumer(this);
+}
+
+void L2Cache::attach(L1Cache& l1) {
+  l1s_.push_back(&l1);
+  l1.requests().set_consumer(this);
+}
+
+void L2Cache::on_complete(std::uint64_t id, Ps t) {
+  returns_.push_ready(clock().cycle_after(t), static_cast<std::uint32_t>(id));
+}
+
+void L2Cache::on_space(Ps t) {
+  waiting_memory_ = false;
+  wake(clock().cycle_after(t));
+}
+
+// One lookup. Hits and fills both answer after response_delay_, so each L1's fill queue
+// receives entries in cycle order.
+bool L2Cache::lookup(std::size_t l1, std::uint64_t line, Cycle now) {
+  if (tags_.access(line)) {
+    ++*c_.accesses, ++*c_.hits;
+    l1s_[l1]->fills().push_ready(now + response_delay_, line);
+    return true;
+  }
+  if (const int e = mshr_.find(line); e >= 0) {
+    if (!mshr_.add_waiter(e, static_cast<std::uint32_t>(l1))) return false;
+    ++*c_.accesses, ++*c_.merged_misses;
+    return true;
+  }
+  const int e = mshr_.allocate(line);
+  if (e < 0) return false;
+  mshr_.add_waiter(e, static_cast<std::uint32_t>(l1));
+  ++*c_.accesses, ++*c_.misses;
+  to_memory_.push(now, static_cast<std::uint32_t>(e));
+  return true;
+}
+
+void L2Cache::tick(Cycle now) {
+  now_ = now;
+  // Step 1: at most one returning line per cycle: install, answer every merged L1, free.
+  if (returns_.ready(now)) {
+    const int e = static_cast<int>(returns_.pop());
+    const std::uint64_t line = mshr_.line(e);
+    tags_.fill(line);
+    ++*c_.fills;
+    while (mshr_.waiting(e)) l1s_[mshr_.pop_waiter(e)]->fills().push_ready(now + response_delay_, line);
+    mshr_.release(e);
+    note_progress();
+    if (blocked_) {
+      blocked_ = false;
+      *c_.stall_cycles += now - blocked_since_;
+    }
+  }
+  // Step 2: reads whose lookup finished go to memory in order while it accepts them.
+  while (!waiting_memory_ && to_memory_.ready(now)) {
+    const std::uint32_t e = to_memory_.front();
+    const std::uint64_t addr = mshr_.line(static_cast<int>(e)) * config_.geometry.line_bytes;
+    if (!memory_.can_accept(addr, client_)) {
+      waiting_memory_ = true;
+      break;
+    }
+    memory_.enqueue({e, addr, config_.geometry.line_bytes, false, client_}, clock().ps(now));
+    to_memory_.pop();
+  }
+  // Step 3: one request per bank, L1s round-robin from rr_. Full MSHRs block all lookups
+  // until an entry frees (a simple blocking policy; the refused request stays queued).
+  if (blocked_) return;
+  const std::size_t n = l1s_.size();
+  const std::uint32_t bank_mask = config_.geometry.banks - 1;
+  std::uint64_t banks_used = 0;
+  std::size_t first = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t i = rr_ + k;
+    if (i >= n) i -= n;
+    TimedQueue<std::uint64_t>& q = l1s_[i]->requests();
+    if (!q.ready(now)) continue;
+    const std::uint64_t line = q.front();
+    const std::uint64_t bank_bit = std::uint64_t{1} << (line & bank_mask);
+    if (banks_used & bank_bit) {
+      ++*c_.bank_conflicts;
+      continue;
+    }
+    if (!lookup(i, line, now)) {
+      ++*c_.stalls;
+      blocked_ = true;
+      blocked_since_ = now;
+      break;
+    }
+    q.pop();
+    banks_used |= bank_bit;
+    if (first == n) first = i;
+  }
+  if (first != n) rr_ = first + 1 == n ? 0 : first + 1;
+}
+
+Cycle L2Cache::next_active() const {
+  Cycle n = returns_.next_ready();
+  if (!waiting_memory_) n = std::min(n, to_memory_.next_ready());
+  if (!blocked_)
+    for (const L1Cache* l1 : l1s_) n = std::min(n, l1->requests().next_ready());
+  return n;
+}
+
+bool L2Cache::busy() const { return mshr_.in_use() != 0 || !returns_.empty() || !to_memory_.empty(); }
+
+void L2Cache::dump(std::ostream& os) const {
+  os << "mshrs " << mshr_.in_use() << "/" << mshr_.entries() << ", to memory " << to_memory_.size() << ", returns "
+     << returns_.size() << (blocked_ ? ", blocked (MSHRs full)" : "") << (waiting_memory_ ? ", memory full" : "");
+}
+
+}  // namespace lvbrt::sim

@@ -1,0 +1,119 @@
+#include "lvbrt/sim/core/engine.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace lvbrt::sim {
+
+void Engine::add(Component& c) {
+  c.engine_ = this;
+  c.slot_ = components_.size();
+  components_.push_back(&c);
+  next_.push_back(kNeverPs);
+  period_.push_back(c.clock().period_ps());
+  last_.push_back(kNever);
+}
+
+bool Engine::any_busy() const {
+  return std::any_of(components_.begin(), components_.end(), [](const Component* c) { return c->busy(); });
+}
+
+void Engine::run_until_idle() {
+  run([this] { return !any_busy(); });
+}
+
+// Re-reads every component's next cycle: setup code (tests, drivers) may have changed state
+// between runs without going through a queue.
+void Engine::begin_run() {
+  min_ = kNeverPs;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    Cycle c = components_[i]->next_active();
+    if (last_[i] != kNever && c != kNever && c <= last_[i]) c = last_[i] + 1;
+    next_[i] = std::min(next_[i], components_[i]->clock().ps(c));
+    if (last_[i] != kNever && next_[i] != kNeverPs && next_[i] <= last_[i] * period_[i])
+      next_[i] = (last_[i] + 1) * period_[i];
+    min_ = std::min(min_, next_[i]);
+  }
+  last_progress_ = now_;
+  started_ = true;
+}
+
+void Engine::check_watchdog(Ps t) {
+  if (t - last_progress_ <= options_.watchdog_ps) return;
+  // Long idle stretches (a trace with a gap) are not a hang: only busy components count.
+  if (!any_busy()) {
+    last_progress_ = t;
+    return;
+  }
+  std::ostringstream why;
+  why << "watchdog: no progress for " << (t - last_progress_) << " ps (limit " << options_.watchdog_ps
+      << " ps) at t = " << t << " ps";
+  fail(why.str());
+}
+
+bool Engine::skip_step() {
+  const Ps t = min_;
+  if (t == kNeverPs) fail("deadlock: components are busy but none has work scheduled at t = " + std::to_string(now_) + " ps");
+  if (t - last_progress_ > options_.watchdog_ps) check_watchdog(t);
+  now_ = t;
+  ++steps_;
+  // Wakes raised during this pass are strictly later than t, so they only lower min_.
+  min_ = kNeverPs;
+  const std::size_t n = components_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (next_[i] <= t) {
+      const Cycle c = t / period_[i];
+      components_[i]->tick(c);
+      ++ticks_;
+      last_[i] = c;
+      Cycle nc = components_[i]->next_active();
+      if (nc <= c) nc = c + 1;
+      next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
+    }
+    if (next_[i] < min_) min_ = next_[i];
+  }
+  return true;
+}
+
+bool Engine::no_skip_step() {
+  // The next edge of any clock after the last step (or 0 for the first).
+  Ps t = kNeverPs;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    const Ps edge = last_[i] == kNever ? 0 : (last_[i] + 1) * period_[i];
+    t = std::min(t, edge);
+  }
+  if (t == kNeverPs) fail("no components");
+  check_watchdog(t);
+  now_ = t;
+  ++steps_;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    const Ps edge = last_[i] == kNever ? 0 : (last_[i] + 1) * period_[i];
+    if (edge != t) continue;
+    const Cycle c = t / period_[i];
+    components_[i]->tick(c);
+    ++ticks_;
+    last_[i] = c;
+  }
+  // Keep the skip-mode bookkeeping valid in case the mode is switched between runs.
+  for (auto& v : next_) v = kNeverPs;
+  min_ = kNeverPs;
+  return true;
+}
+
+std::string Engine::dump() const {
+  std::ostringstream os;
+  os << "engine: t = " << now_ << " ps, " << steps_ << " steps, " << ticks_ << " ticks\n";
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    const Component& c = *components_[i];
+    const Cycle na = c.next_active();
+    os << "[" << i << "] " << c.name() << ": next_active " << (na == kNever ? std::string("never") : std::to_string(na))
+       << (c.busy() ? ", busy" : ", idle") << "\n  ";
+    c.dump(os);
+    os << '\n';
+  }
+  return os.str();
+}
+
+void Engine::fail(const std::string& why) const { throw SimulationError(why + "\n" + dump()); }
+
+}  // namespace lvbrt::sim

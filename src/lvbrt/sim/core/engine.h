@@ -1,0 +1,93 @@
+#pragma once
+// The deterministic clock (tni-simulator.md §2.3): a fixed-order component list; each step
+// jumps to the earliest time any component has work, then ticks the due components in list
+// order. `skip_idle = false` ticks every component at every edge of its clock instead.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lvbrt/sim/core/component.h"
+#include "lvbrt/sim/core/sim_error.h"
+#include "lvbrt/sim/core/time.h"
+
+namespace lvbrt::sim {
+
+/// Engine knobs ([sim] in the configuration).
+struct EngineOptions {
+  bool skip_idle = true;      ///< false: tick every cycle (the `--no-skip` reference mode)
+  Ps watchdog_ps = 1'000'000'000;  ///< abort after this long without progress while busy
+};
+
+/// Runs components. Cost per step is one pass over the due-time array (no virtual calls for
+/// components that are not due), so it stays cheap for a few dozen components.
+class Engine {
+ public:
+  explicit Engine(EngineOptions options = {}) : options_(options) {}
+
+  /// Appends a component; the order of add() calls is the tick order within a time step.
+  void add(Component& c);
+
+  /// Runs until done() returns true (checked before every step). Throws SimulationError on
+  /// deadlock (busy with nothing scheduled) or when the watchdog expires.
+  template <class Done>
+  void run(Done&& done);
+
+  /// Runs until no component is busy.
+  void run_until_idle();
+
+  /// Time of the step being (or last) executed.
+  Ps now() const { return now_; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t ticks() const { return ticks_; }
+  const EngineOptions& options() const { return options_; }
+  bool any_busy() const;
+
+  /// Every component's name, next active cycle, busy flag and own dump.
+  std::string dump() const;
+
+  /// Used by Component::wake: work for component `slot` at absolute time t.
+  void wake(std::size_t slot, Ps t) {
+    if (t < next_[slot]) next_[slot] = t;
+    if (t < min_) min_ = t;
+  }
+  void note_progress() { last_progress_ = now_; }
+
+ private:
+  void begin_run();
+  bool skip_step();
+  bool no_skip_step();
+  [[noreturn]] void fail(const std::string& why) const;
+  void check_watchdog(Ps t);
+
+  EngineOptions options_;
+  std::vector<Component*> components_;
+  std::vector<Ps> next_;        // due time per component (skip mode)
+  std::vector<Ps> period_;      // clock period per component
+  std::vector<Cycle> last_;     // last ticked cycle per component, kNever before the first
+  Ps now_ = 0;
+  Ps min_ = kNeverPs;
+  Ps last_progress_ = 0;
+  bool started_ = false;
+  std::uint64_t steps_ = 0, ticks_ = 0;
+};
+
+inline void Component::wake(Cycle c) {
+  if (engine_) engine_->wake(slot_, clock_.ps(c));
+}
+inline void Component::note_progress() {
+  if (engine_) engine_->note_progress();
+}
+inline bool Component::skip_idle() const { return engine_ ? engine_->options().skip_idle : true; }
+
+template <class Done>
+void Engine::run(Done&& done) {
+  begin_run();
+  if (options_.skip_idle) {
+    while (!done()) skip_step();
+  } else {
+    while (!done()) no_skip_step();
+  }
+}
+
+}  // namespace lvbrt::sim

@@ -1,0 +1,78 @@
+#pragma once
+// Bounded FIFO between components (tni-simulator.md §2.2): an entry pushed in cycle t becomes
+// visible at t + d (d >= 1), which gives two-phase semantics without rise/fall calls: nothing
+// a component does in cycle t can be seen by another component in the same cycle.
+
+#include <cassert>
+#include <cstdint>
+#include <vector>
+
+#include "lvbrt/sim/core/component.h"
+#include "lvbrt/sim/core/engine.h"
+#include "lvbrt/sim/core/time.h"
+
+namespace lvbrt::sim {
+
+/// Ring buffer of (ready cycle, value). Ready cycles must not decrease (FIFO order); the
+/// consumer, when set, is woken for each entry's ready cycle.
+template <class T>
+class TimedQueue {
+ public:
+  explicit TimedQueue(std::size_t capacity = 1, Cycle delay = 1) : slots_(capacity), delay_(delay) {
+    assert(capacity >= 1 && delay >= 1);
+  }
+
+  /// The component that pops this queue; it is woken when an entry becomes visible.
+  void set_consumer(Component* c) { consumer_ = c; }
+
+  std::size_t capacity() const { return slots_.size(); }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  bool can_push() const { return size_ < slots_.size(); }
+  Cycle delay() const { return delay_; }
+
+  /// Pushes at cycle `now`; visible from now + delay. Precondition: can_push().
+  void push(Cycle now, const T& value) { push_ready(now + delay_, value); }
+
+  /// Pushes with an explicit ready cycle (>= the last entry's). Precondition: can_push().
+  void push_ready(Cycle ready, const T& value) {
+    assert(can_push());
+    assert(size_ == 0 || ready >= back_ready_);
+    Slot& s = slots_[(head_ + size_) % slots_.size()];
+    s.ready = ready;
+    s.value = value;
+    ++size_;
+    back_ready_ = ready;
+    if (consumer_) consumer_->wake(ready);
+  }
+
+  /// True when the head entry is visible at cycle now.
+  bool ready(Cycle now) const { return size_ != 0 && slots_[head_].ready <= now; }
+  /// Ready cycle of the head entry, kNever when empty.
+  Cycle next_ready() const { return size_ ? slots_[head_].ready : kNever; }
+
+  const T& front() const {
+    assert(size_);
+    return slots_[head_].value;
+  }
+  T pop() {
+    assert(size_);
+    T v = slots_[head_].value;
+    head_ = (head_ + 1) % slots_.size();
+    --size_;
+    return v;
+  }
+
+ private:
+  struct Slot {
+    Cycle ready = 0;
+    T value{};
+  };
+  std::vector<Slot> slots_;
+  std::size_t head_ = 0, size_ = 0;
+  Cycle back_ready_ = 0;
+  Cycle delay_;
+  Component* consumer_ = nullptr;
+};
+
+}  // namespace lvbrt::sim

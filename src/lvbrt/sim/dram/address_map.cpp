@@ -1,0 +1,63 @@
+#include "lvbrt/sim/dram/address_map.h"
+
+#include <stdexcept>
+
+namespace lvbrt::sim {
+
+AddressMap::AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const std::string& mask, std::uint32_t banks)
+    : channels_(channels), channel_bit_(channel_bit), pow2_channels_((channels & (channels - 1)) == 0) {
+  if (channels == 0) throw std::invalid_argument("channels must be at least 1");
+  if (channel_bit >= 40) throw std::invalid_argument("channel_bit must be below 40");
+  while ((1u << channel_shift_) < channels) ++channel_shift_;
+  // Mask characters from the least significant bit up; '.' only groups digits.
+  std::vector<std::uint8_t> field_of_bit;
+  for (auto it = mask.rbegin(); it != mask.rend(); ++it) {
+    switch (*it) {
+      case '.': continue;
+      case 'R': field_of_bit.push_back(0); break;
+      case 'B': field_of_bit.push_back(1), ++bank_bits_; break;
+      case 'C': field_of_bit.push_back(2), ++column_bits_; break;
+      case 'S': field_of_bit.push_back(3), ++byte_bits_; break;
+      case '0': field_of_bit.push_back(4); break;  // ignored bit
+      default: throw std::invalid_argument(std::string("map: unexpected character '") + *it + "' (use R, B, C, S, 0, .)");
+    }
+  }
+  if (field_of_bit.size() > 40) throw std::invalid_argument("map: more than 40 bits");
+  if ((1u << bank_bits_) != banks)
+    throw std::invalid_argument("map: " + std::to_string(bank_bits_) + " bank bits (B) do not match nbk = " + std::to_string(banks));
+  // Contiguous runs per field; the implicit row bits above the mask are the last run.
+  std::uint8_t dst[5] = {0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < field_of_bit.size();) {
+    std::size_t j = i;
+    while (j < field_of_bit.size() && field_of_bit[j] == field_of_bit[i]) ++j;
+    const std::uint8_t f = field_of_bit[i];
+    if (f != 4) runs_.push_back({f, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(j - i), dst[f]});
+    dst[f] = static_cast<std::uint8_t>(dst[f] + (j - i));
+    i = j;
+  }
+  const auto top = static_cast<std::uint8_t>(field_of_bit.size());
+  runs_.push_back({0, top, static_cast<std::uint8_t>(32 - dst[0] < 64 - top ? 32 - dst[0] : 64 - top), dst[0]});
+}
+
+DramLocation AddressMap::decode(std::uint64_t addr) const {
+  const std::uint64_t chunk = addr >> channel_bit_;
+  const std::uint64_t low = addr & ((std::uint64_t{1} << channel_bit_) - 1);
+  std::uint64_t channel, rest;
+  if (pow2_channels_) {
+    channel = chunk & (channels_ - 1);
+    rest = chunk >> channel_shift_;
+  } else {
+    channel = chunk % channels_;
+    rest = chunk / channels_;
+  }
+  const std::uint64_t local = (rest << channel_bit_) | low;
+  std::uint64_t fields[4] = {0, 0, 0, 0};
+  for (const Run& r : runs_) {
+    const std::uint64_t bits = r.width >= 64 ? local >> r.src : (local >> r.src) & ((std::uint64_t{1} << r.width) - 1);
+    fields[r.field] |= bits << r.dst;
+  }
+  return {static_cast<std::uint32_t>(channel), static_cast<std::uint32_t>(fields[1]), static_cast<std::uint32_t>(fields[0]),
+          static_cast<std::uint32_t>(fields[2])};
+}
+
+}  // namespace lvbrt::sim

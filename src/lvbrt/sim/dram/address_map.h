@@ -1,0 +1,44 @@
+#pragma once
+// GPGPU-Sim-style address decoding (tni-simulator.md §1.4, §3): the channel comes from the
+// address bits at channel_bit and up, modulo the channel count (256 B interleave by default);
+// those bits are squeezed out and the rest is split by a mask string into row (R), bank (B),
+// column (C) and byte-in-atom (S) fields. Bits above the mask belong to the row.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lvbrt::sim {
+
+/// Where a byte address lives.
+struct DramLocation {
+  std::uint32_t channel = 0;
+  std::uint32_t bank = 0;
+  std::uint32_t row = 0;
+  std::uint32_t column = 0;  ///< atom index within the row
+};
+
+class AddressMap {
+ public:
+  /// Throws std::invalid_argument with a message naming the problem for a bad mask.
+  AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const std::string& mask, std::uint32_t banks);
+
+  DramLocation decode(std::uint64_t addr) const;
+
+  std::uint32_t bank_bits() const { return bank_bits_; }
+  std::uint32_t column_bits() const { return column_bits_; }
+  std::uint32_t byte_bits() const { return byte_bits_; }
+
+ private:
+  struct Run {
+    std::uint8_t field;  // 0 row, 1 bank, 2 column, 3 byte
+    std::uint8_t src, width, dst;
+  };
+  std::uint32_t channels_, channel_bit_;
+  bool pow2_channels_;
+  std::uint32_t channel_shift_ = 0;
+  std::vector<Run> runs_;
+  std::uint32_t bank_bits_ = 0, column_bits_ = 0, byte_bits_ = 0;
+};
+
+}  // namespace lvbrt::sim

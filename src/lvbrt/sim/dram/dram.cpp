@@ -1,0 +1,163 @@
+#include "lvbrt/sim/dram/dram.h"
+
+#include <algorithm>
+#include <ostream>
+#include <stdexcept>
+
+#include "lvbrt/sim/core/engine.h"
+
+namespace lvbrt::sim {
+
+std::string DramConfig::validate() const {
+  auto positive = [](std::uint32_t v) { return v != 0; };
+  if (!positive(channels)) return "channels: must be at least 1";
+  if (!positive(chips_per_channel)) return "chips_per_channel: must be at least 1";
+  if (!positive(bus_bytes_per_chip)) return "bus_bytes_per_chip: must be at least 1";
+  if (!positive(data_command_ratio)) return "data_command_ratio: must be at least 1";
+  if (burst_length == 0 || burst_length % data_command_ratio != 0)
+    return "burst_length: must be a positive multiple of data_command_ratio";
+  if (!make_scheduler(scheduler)) {
+    std::string names;
+    for (const auto& n : scheduler_names()) names += (names.empty() ? "" : ", ") + n;
+    return "scheduler: unknown scheduler '" + scheduler + "' (known: " + names + ")";
+  }
+  if (sched_queue == 0 || sched_queue > 4096) return "sched_queue: must be between 1 and 4096";
+  if ((timing.nbk & (timing.nbk - 1)) != 0) return "timing.nbk: must be a power of two";
+  for (const TimingParam& p : timing_params())
+    if (timing.*p.member < p.min) return std::string("timing.") + p.name + ": must be at least " + std::to_string(p.min);
+  if (refresh && (timing.tREFI == 0 || timing.tRFC == 0)) return "refresh: needs timing.tREFI and timing.tRFC above 0";
+  try {
+    AddressMap check(channels, channel_bit, map, timing.nbk);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what()).rfind("map", 0) == 0 ? e.what() : std::string("map: ") + e.what();
+  }
+  return {};
+}
+
+double DramConfig::peak_bytes_per_cycle() const {
+  const DerivedTiming d = derive_timing(timing, burst_length, data_command_ratio, bus_bytes_per_chip, chips_per_channel);
+  return static_cast<double>(d.atom_bytes) / static_cast<double>(d.col_to_col);
+}
+
+namespace {
+const DramConfig& checked(const DramConfig& c) {
+  if (std::string why = c.validate(); !why.empty()) throw std::invalid_argument("dram." + why);
+  return c;
+}
+}  // namespace
+
+Dram::Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, const std::string& prefix)
+    : Component(prefix, clock),
+      config_(checked(config)),
+      derived_(derive_timing(config.timing, config.burst_length, config.data_command_ratio, config.bus_bytes_per_chip,
+                             config.chips_per_channel)),
+      map_(config.channels, config.channel_bit, config.map, config.timing.nbk),
+      scheduler_(make_scheduler(config.scheduler)),
+      stats_(stats),
+      prefix_(prefix) {
+  channels_.reserve(config.channels);
+  for (std::uint32_t i = 0; i < config.channels; ++i) {
+    const std::string p = prefix + ".ch" + std::to_string(i) + ".";
+    ChannelStats s{&stats.counter(p + "reads", "read requests served"),
+                   &stats.counter(p + "writes", "write requests served"),
+                   &stats.counter(p + "row_hits", "requests that found their row open"),
+                   &stats.counter(p + "row_misses", "requests that found the bank closed"),
+                   &stats.counter(p + "row_conflicts", "requests that found another row open"),
+                   &stats.counter(p + "activates", "ACT commands"),
+                   &stats.counter(p + "precharges", "PRE commands"),
+                   &stats.counter(p + "refreshes", "REF commands"),
+                   &stats.counter(p + "bytes", "bytes moved on the data bus"),
+                   &stats.counter(p + "bus_busy_cycles", "DRAM cycles the data bus carried data"),
+                   &stats.histogram(p + "latency", "DRAM cycles from arrival to data complete")};
+    channels_.emplace_back(config_, derived_, *scheduler_, s);
+  }
+  next_ = kNever;
+  for (const auto& ch : channels_) next_ = std::min(next_, ch.next_active());
+}
+
+Dram::~Dram() = default;
+
+std::uint16_t Dram::add_client(MemoryClient& client) {
+  clients_.push_back(&client);
+  wants_space_.push_back(false);
+  return static_cast<std::uint16_t>(clients_.size() - 1);
+}
+
+bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
+  if (channels_[map_.decode(addr).channel].can_accept()) return true;
+  if (client < wants_space_.size()) wants_space_[client] = true;
+  return false;
+}
+
+void Dram::enqueue(const MemRequest& r, Ps now) {
+  const DramLocation loc = map_.decode(r.addr);
+  const Cycle visible = clock().cycle_after(now);
+  channels_[loc.channel].enqueue(r.id, r.client, loc, r.bytes, r.write, visible);
+  next_ = std::min(next_, visible);
+  wake(visible);
+}
+
+void Dram::tick(Cycle now) {
+  bool freed = false;
+  Cycle next = kNever;
+  const bool skip = skip_idle();
+  for (DramChannel& ch : channels_) {
+    if (!skip || ch.next_active() <= now) freed |= ch.tick(now, done_);
+    next = std::min(next, ch.next_active());
+  }
+  next_ = next;
+  if (!done_.empty()) {
+    note_progress();
+    const Ps t = clock().ps(now);
+    for (const DramCompletion& d : done_) clients_[d.client]->on_complete(d.id, t);
+    done_.clear();
+  }
+  if (freed) {
+    note_progress();
+    for (std::size_t i = 0; i < clients_.size(); ++i)
+      if (wants_space_[i]) {
+        wants_space_[i] = false;
+        clients_[i]->on_space(clock().ps(now));
+      }
+  }
+}
+
+bool Dram::busy() const {
+  return std::any_of(channels_.begin(), channels_.end(), [](const DramChannel& ch) { return ch.busy(); });
+}
+
+void Dram::dump(std::ostream& os) const {
+  for (std::size_t i = 0; i < channels_.size(); ++i)
+    os << "ch" << i << ": held " << channels_[i].held() << ", in flight " << channels_[i].in_flight() << ", next "
+       << (channels_[i].next_active() == kNever ? std::string("never") : std::to_string(channels_[i].next_active()))
+       << (i + 1 < channels_.size() ? "; " : "");
+}
+
+void Dram::finalize(Ps end) {
+  const double seconds = static_cast<double>(end) * 1e-12;
+  const double cycles = static_cast<double>(end) / static_cast<double>(clock().period_ps());
+  std::uint64_t bytes_total = 0, busy_total = 0;
+  Histogram all;
+  for (std::size_t i = 0; i < channels_.size(); ++i) {
+    const std::string p = prefix_ + ".ch" + std::to_string(i) + ".";
+    const auto bytes = stats_.value(p + "bytes");
+    const auto busy = stats_.value(p + "bus_busy_cycles");
+    Histogram& lat = stats_.histogram(p + "latency");
+    bytes_total += bytes;
+    busy_total += busy;
+    all.merge(lat);
+    stats_.gauge(p + "bandwidth_gbps", "bytes / simulated seconds / 1e9") = seconds > 0 ? static_cast<double>(bytes) / seconds / 1e9 : 0;
+    stats_.gauge(p + "bus_utilization", "data-bus busy cycles / elapsed DRAM cycles") = cycles > 0 ? static_cast<double>(busy) / cycles : 0;
+    stats_.gauge(p + "latency_mean_cycles", "mean DRAM cycles from arrival to data") = lat.mean();
+    stats_.gauge(p + "latency_p99_cycles", "99th percentile of the same") = static_cast<double>(lat.quantile(0.99));
+  }
+  const std::string t = prefix_ + ".total.";
+  stats_.gauge(t + "bandwidth_gbps", "all channels") = seconds > 0 ? static_cast<double>(bytes_total) / seconds / 1e9 : 0;
+  stats_.gauge(t + "bus_utilization", "mean over channels") =
+      cycles > 0 ? static_cast<double>(busy_total) / cycles / static_cast<double>(channels_.size()) : 0;
+  stats_.gauge(t + "latency_mean_cycles", "all channels") = all.mean();
+  stats_.gauge(t + "latency_p99_cycles", "all channels") = static_cast<double>(all.quantile(0.99));
+  stats_.gauge(t + "peak_bytes_per_cycle_per_channel", "atom bytes / max(tCCD, burst cycles)") = config_.peak_bytes_per_cycle();
+}
+
+}  // namespace lvbrt::sim

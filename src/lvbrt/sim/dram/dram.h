@@ -1,0 +1,64 @@
+#pragma once
+// The DRAM facade (style-examples.md §5.6): can_accept, enqueue, a completion callback and
+// the engine's tick. Channels, banks and schedulers stay behind it. Depends on sim/core only.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lvbrt/sim/core/component.h"
+#include "lvbrt/sim/core/memory_port.h"
+#include "lvbrt/sim/core/stats.h"
+#include "lvbrt/sim/dram/address_map.h"
+#include "lvbrt/sim/dram/dram_channel.h"
+#include "lvbrt/sim/dram/dram_config.h"
+
+namespace lvbrt::sim {
+
+/// All channels of one memory. Statistics are registered under `prefix` ("dram"):
+/// dram.ch<N>.{reads, writes, row_hits, row_misses, row_conflicts, activates, precharges,
+/// refreshes, bytes, bus_busy_cycles, latency}, and after finalize() the gauges
+/// dram.ch<N>.{bandwidth_gbps, bus_utilization, latency_mean_cycles, latency_p99_cycles} plus
+/// dram.total.*.
+class Dram final : public Component, public MemoryPort {
+ public:
+  /// Throws std::invalid_argument when the configuration is invalid (validate() message).
+  Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, const std::string& prefix = "dram");
+  ~Dram() override;
+
+  // MemoryPort
+  std::uint16_t add_client(MemoryClient& client) override;
+  bool can_accept(std::uint64_t addr, std::uint16_t client) override;
+  void enqueue(const MemRequest& r, Ps now) override;
+
+  // Component
+  void tick(Cycle now) override;
+  Cycle next_active() const override { return next_; }
+  bool busy() const override;
+  void dump(std::ostream& os) const override;
+
+  /// Writes the derived gauges for a run that lasted until `end` (bandwidth = bytes / time).
+  void finalize(Ps end);
+
+  const DramConfig& config() const { return config_; }
+  const DerivedTiming& derived() const { return derived_; }
+  const AddressMap& address_map() const { return map_; }
+  std::size_t channel_count() const { return channels_.size(); }
+  /// Records every command of channel `ch` into `log` (tests).
+  void set_command_log(std::size_t ch, std::vector<CommandRecord>* log) { channels_[ch].set_command_log(log); }
+
+ private:
+  DramConfig config_;
+  DerivedTiming derived_;
+  AddressMap map_;
+  std::unique_ptr<DramScheduler> scheduler_;
+  StatsRegistry& stats_;
+  std::string prefix_;
+  std::vector<DramChannel> channels_;
+  std::vector<MemoryClient*> clients_;
+  std::vector<bool> wants_space_;
+  std::vector<DramCompletion> done_;
+  Cycle next_ = kNever;
+};
+
+}  // namespace lvbrt::sim

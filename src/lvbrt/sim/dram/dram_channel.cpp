@@ -1,0 +1,249 @@
+#include "lvbrt/sim/dram/dram_channel.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace lvbrt::sim {
+
+const char* command_name(DramCommand c) {
+  switch (c) {
+    case DramCommand::kActivate: return "ACT";
+    case DramCommand::kPrecharge: return "PRE";
+    case DramCommand::kRead: return "RD";
+    case DramCommand::kWrite: return "WR";
+    case DramCommand::kRefresh: return "REF";
+  }
+  return "?";
+}
+
+DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived, const DramScheduler& scheduler,
+                         ChannelStats stats)
+    : t_(config.timing),
+      d_(derived),
+      scheduler_(scheduler),
+      stats_(stats),
+      capacity_(config.sched_queue),
+      atom_bytes_(derived.atom_bytes),
+      extra_latency_(config.extra_latency),
+      refresh_on_(config.refresh),
+      slots_(config.sched_queue),
+      banks_(config.timing.nbk) {
+  for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
+  arrivals_.reserve(capacity_);
+  queue_.reserve(capacity_);
+  view_.reserve(capacity_);
+  returns_.reserve(capacity_);
+  if (refresh_on_) refresh_due_ = t_.tREFI, next_ = refresh_due_;
+}
+
+void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes,
+                          bool write, Cycle visible) {
+  assert(can_accept());
+  const int s = free_.back();
+  free_.pop_back();
+  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
+  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write};
+  arrivals_.push_back(s);
+  ++held_;
+  next_ = std::min(next_, visible);
+}
+
+void DramChannel::log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
+  if (log_) log_->push_back({c, cmd, bank, row, id});
+}
+
+// Arrivals become visible in order (their visible cycles never decrease).
+void DramChannel::accept_arrivals(Cycle c) {
+  std::size_t n = 0;
+  while (n < arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[n])].arrival <= c) ++n;
+  if (n == 0) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Request& r = slots_[static_cast<std::size_t>(arrivals_[i])];
+    queue_.push_back(arrivals_[i]);
+    view_.push_back({r.bank, r.row});
+  }
+  arrivals_.erase(arrivals_.begin(), arrivals_.begin() + static_cast<std::ptrdiff_t>(n));
+  assign_idle_banks();
+}
+
+// Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
+// unblock another bank by starting the head). The row outcome is fixed here: the bank's
+// row buffer cannot change before this request's own commands.
+void DramChannel::assign_idle_banks() {
+  bool changed = true;
+  while (changed && !queue_.empty()) {
+    changed = false;
+    for (std::uint32_t b = 0; b < banks_.size(); ++b) {
+      Bank& bank = banks_[b];
+      if (bank.current >= 0) continue;
+      const int k = scheduler_.pick(view_, b, bank.open_row);
+      if (k < 0) continue;
+      const int s = queue_[static_cast<std::size_t>(k)];
+      queue_.erase(queue_.begin() + k);
+      view_.erase(view_.begin() + k);
+      bank.current = s;
+      const Request& r = slots_[static_cast<std::size_t>(s)];
+      ++*(r.write ? stats_.writes : stats_.reads);
+      if (bank.open_row == r.row)
+        ++*stats_.row_hits;
+      else if (bank.open_row == kNoRow)
+        ++*stats_.row_misses;
+      else
+        ++*stats_.row_conflicts;
+      changed = true;
+      if (queue_.empty()) break;
+    }
+  }
+}
+
+Cycle DramChannel::earliest(std::uint32_t b) const {
+  const Bank& bank = banks_[b];
+  const Request& r = slots_[static_cast<std::size_t>(bank.current)];
+  if (bank.open_row == r.row) return r.write ? std::max(bank.wr_ok, wr_ok_) : std::max(bank.rd_ok, rd_ok_);
+  if (bank.open_row != kNoRow) return bank.pre_ok;
+  Cycle e = std::max(bank.act_ok, act_ok_);
+  if (t_.tFAW && acts_ >= 4) e = std::max(e, faw_[faw_pos_] + t_.tFAW);  // faw_pos_: oldest of the last four
+  return e;
+}
+
+void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
+  Bank& bank = banks_[b];
+  if (cmd == DramCommand::kActivate) {
+    bank.open_row = row;
+    bank.rd_ok = c + t_.tRCD;
+    bank.wr_ok = c + d_.tRCDWR;
+    bank.pre_ok = c + t_.tRAS;
+    bank.act_ok = c + t_.tRC;
+    act_ok_ = c + t_.tRRD;
+    faw_[faw_pos_] = c;
+    faw_pos_ = (faw_pos_ + 1) % 4;
+    ++acts_;
+    ++*stats_.activates;
+  } else {
+    bank.open_row = kNoRow;
+    bank.act_ok = std::max(bank.act_ok, c + t_.tRP);
+    ++*stats_.precharges;
+  }
+  log(c, cmd, b, row, bank.current >= 0 ? slots_[static_cast<std::size_t>(bank.current)].id : 0);
+}
+
+// A column command moves one atom; the request leaves the queue with its last one and its
+// data completes CL (WL) plus the burst's data cycles later.
+void DramChannel::column(Cycle c, std::uint32_t b) {
+  Bank& bank = banks_[b];
+  Request& r = slots_[static_cast<std::size_t>(bank.current)];
+  if (r.write) {
+    bank.pre_ok = std::max(bank.pre_ok, c + d_.tWTP);
+    rd_ok_ = std::max(rd_ok_, c + d_.tWTR);
+    wr_ok_ = c + d_.col_to_col;
+  } else {
+    bank.pre_ok = std::max(bank.pre_ok, c + d_.tRTP);
+    rd_ok_ = c + d_.col_to_col;
+    wr_ok_ = std::max(wr_ok_, c + d_.tRTW);
+  }
+  *stats_.bytes += atom_bytes_;
+  *stats_.bus_busy_cycles += d_.burst_cycles;
+  log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
+  if (--r.atoms_left != 0) return;
+  const Cycle done = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
+  // Reads and writes complete at different offsets: keep the small list sorted by cycle.
+  Return ret{done, r.id, r.arrival, r.client};
+  auto pos = returns_.end();
+  while (pos != returns_.begin() && (pos - 1)->done > done) --pos;
+  returns_.insert(pos, ret);
+  free_.push_back(bank.current);
+  bank.current = -1;
+  --held_;
+}
+
+// All-bank refresh (off by default): once due, stop new row and column work, close every
+// bank as its tRAS/tWTP/tRTP allow, then REF; banks reopen tRFC later.
+bool DramChannel::refresh_step(Cycle c) {
+  for (std::uint32_t b = 0; b < banks_.size(); ++b) {
+    Bank& bank = banks_[b];
+    if (bank.open_row != kNoRow) {
+      if (c >= bank.pre_ok) {
+        row_command(c, b, DramCommand::kPrecharge, bank.open_row);
+        cmd_ok_ = c + 1;
+      }
+      return true;
+    }
+  }
+  Cycle ready = 0;
+  for (const Bank& bank : banks_) ready = std::max(ready, bank.act_ok);
+  if (c < ready) return true;
+  for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
+  ++*stats_.refreshes;
+  log(c, DramCommand::kRefresh, 0, 0, 0);
+  cmd_ok_ = c + 1;
+  refresh_due_ += t_.tREFI;
+  return true;
+}
+
+bool DramChannel::issue(Cycle c) {
+  if (c < cmd_ok_) return false;
+  if (refresh_on_ && c >= refresh_due_) {
+    refresh_step(c);
+    return false;
+  }
+  const auto nbk = static_cast<std::uint32_t>(banks_.size());
+  // Column commands first, then row commands; banks scanned round-robin from prio_.
+  int row_bank = -1;
+  for (std::uint32_t k = 0; k < nbk; ++k) {
+    const std::uint32_t b = prio_ + k < nbk ? prio_ + k : prio_ + k - nbk;
+    const Bank& bank = banks_[b];
+    if (bank.current < 0 || earliest(b) > c) continue;
+    if (bank.open_row == slots_[static_cast<std::size_t>(bank.current)].row) {
+      const bool freed = slots_[static_cast<std::size_t>(bank.current)].atoms_left == 1;
+      column(c, b);
+      cmd_ok_ = c + 1;
+      prio_ = (b + 1) % nbk;
+      if (freed) assign_idle_banks();
+      return freed;
+    }
+    if (row_bank < 0) row_bank = static_cast<int>(b);
+  }
+  if (row_bank >= 0) {
+    const auto b = static_cast<std::uint32_t>(row_bank);
+    const Bank& bank = banks_[b];
+    if (bank.open_row == kNoRow)
+      row_command(c, b, DramCommand::kActivate, slots_[static_cast<std::size_t>(bank.current)].row);
+    else
+      row_command(c, b, DramCommand::kPrecharge, bank.open_row);
+    cmd_ok_ = c + 1;
+    prio_ = (b + 1) % nbk;
+  }
+  return false;
+}
+
+void DramChannel::update_next(Cycle c) {
+  Cycle n = kNever;
+  if (!returns_.empty()) n = returns_.front().done;
+  if (!arrivals_.empty()) n = std::min(n, slots_[static_cast<std::size_t>(arrivals_.front())].arrival);
+  if (refresh_on_) {
+    // While a refresh is due, the channel works on it every cycle the command bus allows.
+    n = std::min(n, std::max(refresh_due_, cmd_ok_));
+  }
+  if (!(refresh_on_ && c >= refresh_due_)) {
+    Cycle cmd = kNever;
+    for (std::uint32_t b = 0; b < banks_.size(); ++b)
+      if (banks_[b].current >= 0) cmd = std::min(cmd, earliest(b));
+    if (cmd != kNever) n = std::min(n, std::max(cmd, cmd_ok_));
+  }
+  next_ = std::max(n, c + 1);
+}
+
+bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
+  while (!returns_.empty() && returns_.front().done <= c) {
+    const Return& r = returns_.front();
+    stats_.latency->add(c - r.arrival);
+    done.push_back({r.id, r.client, c});
+    returns_.erase(returns_.begin());
+  }
+  accept_arrivals(c);
+  const bool freed = issue(c);
+  update_next(c);
+  return freed;
+}
+
+}  // namespace lvbrt::sim

@@ -1,0 +1,120 @@
+#pragma once
+// One GDDR3 channel: a request queue, banks with row buffers, one command bus and one data
+// bus (tni-simulator.md §1.4 restated). Timing is kept as "earliest legal cycle" per command
+// (bank and channel level), so the channel can tell the engine exactly when its next command
+// may issue and skip the cycles in between; a tick in any other cycle changes nothing.
+
+#include <cstdint>
+#include <vector>
+
+#include "lvbrt/sim/core/stats.h"
+#include "lvbrt/sim/core/time.h"
+#include "lvbrt/sim/dram/address_map.h"
+#include "lvbrt/sim/dram/dram_config.h"
+#include "lvbrt/sim/dram/scheduler.h"
+
+namespace lvbrt::sim {
+
+enum class DramCommand : std::uint8_t { kActivate, kPrecharge, kRead, kWrite, kRefresh };
+const char* command_name(DramCommand c);
+
+/// One issued command, for tests and debugging (enabled with DramChannel::set_command_log).
+struct CommandRecord {
+  Cycle cycle;
+  DramCommand command;
+  std::uint32_t bank, row;
+  std::uint64_t id;  ///< request id (0 for refresh)
+};
+
+/// A finished request, handed to the facade.
+struct DramCompletion {
+  std::uint64_t id;
+  std::uint16_t client;
+  Cycle cycle;
+};
+
+/// Per-channel statistics, registered as dram.ch<N>.<name>.
+struct ChannelStats {
+  std::uint64_t *reads, *writes, *row_hits, *row_misses, *row_conflicts, *activates, *precharges, *refreshes, *bytes,
+      *bus_busy_cycles;
+  Histogram* latency;  ///< DRAM cycles from arrival to completion
+};
+
+class DramChannel {
+ public:
+  DramChannel(const DramConfig& config, const DerivedTiming& derived, const DramScheduler& scheduler, ChannelStats stats);
+
+  /// Room for another request (the queue holds requests until their last column command).
+  bool can_accept() const { return held_ < capacity_; }
+  /// A request decoded to this channel, visible from cycle `visible`.
+  void enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes, bool write,
+               Cycle visible);
+
+  /// Does cycle c's work; finished requests are appended to `done`. Returns true when a queue
+  /// slot was freed in this cycle.
+  bool tick(Cycle c, std::vector<DramCompletion>& done);
+  /// Earliest cycle after the last tick with work; kNever when empty (and refresh off).
+  Cycle next_active() const { return next_; }
+  /// Holds requests (queued, being served or with data in flight).
+  bool busy() const { return held_ != 0 || !returns_.empty(); }
+  std::uint32_t held() const { return held_; }
+  std::size_t in_flight() const { return returns_.size(); }
+
+  void set_command_log(std::vector<CommandRecord>* log) { log_ = log; }
+
+ private:
+  struct Request {
+    std::uint64_t id;
+    Cycle arrival;
+    std::uint32_t bank, row;
+    std::uint16_t client;
+    std::uint16_t atoms_left;
+    bool write;
+  };
+  struct Bank {
+    std::uint32_t open_row = kNoRow;
+    int current = -1;  // index into slots_, -1 when idle
+    Cycle act_ok = 0, rd_ok = 0, wr_ok = 0, pre_ok = 0;
+  };
+  struct Return {
+    Cycle done;
+    std::uint64_t id;
+    Cycle arrival;
+    std::uint16_t client;
+  };
+
+  void accept_arrivals(Cycle c);
+  void assign_idle_banks();
+  bool issue(Cycle c);  // at most one command; true when a slot was freed
+  void column(Cycle c, std::uint32_t b);
+  void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
+  Cycle earliest(std::uint32_t b) const;  // earliest cycle for bank b's next command
+  bool refresh_step(Cycle c);
+  void update_next(Cycle c);
+  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
+
+  const DramTiming t_;
+  const DerivedTiming d_;
+  const DramScheduler& scheduler_;
+  ChannelStats stats_;
+  std::uint32_t capacity_, atom_bytes_, extra_latency_;
+  bool refresh_on_;
+
+  std::vector<Request> slots_;
+  std::vector<int> free_;
+  std::vector<int> arrivals_;         // slots not yet visible, in arrival order
+  std::vector<int> queue_;            // visible, unassigned slots, oldest first
+  std::vector<QueuedRequest> view_;   // queue_ as the scheduler sees it
+  std::vector<Bank> banks_;
+  std::vector<Return> returns_;       // reads and writes; completion cycles kept sorted
+  std::uint32_t held_ = 0;
+  std::uint32_t prio_ = 0;            // round-robin start for command selection
+  Cycle cmd_ok_ = 0, act_ok_ = 0, rd_ok_ = 0, wr_ok_ = 0;
+  Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
+  std::uint32_t faw_pos_ = 0, acts_ = 0;
+  Cycle refresh_due_ = kNever;
+  Cycle next_ = kNever;
+  std::vector<CommandRecord>* log_ = nullptr;
+};
+
+}  // namespace lvbrt::sim

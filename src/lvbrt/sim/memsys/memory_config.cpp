@@ -1,0 +1,266 @@
+#include "lvbrt/sim/memsys/memory_config.h"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "lvbrt/base/error.h"
+#include "lvbrt/sim/dram/scheduler.h"
+
+namespace lvbrt::sim {
+
+std::array<UnitTypeMemory, 3> MemoryConfig::default_units() {
+  auto unit = [](const char* name, std::uint32_t count, std::uint32_t l1_kb, std::uint32_t l1_ways, std::uint32_t l2_kb) {
+    UnitTypeMemory u;
+    u.name = name;
+    u.count = count;
+    u.l1.geometry = {l1_kb * 1024, l1_ways, 64, 0, 1};
+    u.l2.geometry = {l2_kb * 1024, 2, 64, 10, 4};
+    return u;
+  };
+  return {unit("trv", 24, 8, 2, 128), unit("list", 12, 4, 2, 32), unit("ist", 12, 16, 4, 128)};
+}
+
+std::uint32_t MemoryConfig::total_units() const {
+  std::uint32_t n = 0;
+  for (const auto& u : units) n += u.count;
+  return n;
+}
+
+namespace {
+
+// Reads one TOML table strictly: every key must be read by name, and finish() rejects the
+// rest. Errors carry the dotted key and the source line when toml++ knows it.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string path, const std::string& source) : t_(t), path_(std::move(path)), source_(source) {}
+
+  [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& what) const {
+    const int line = node ? static_cast<int>(node->source().begin.line) : static_cast<int>(t_.source().begin.line);
+    throw InputError(FileLoc{source_, line}, dotted(key) + ": " + what);
+  }
+  std::string dotted(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  template <class T>
+  void uint(const std::string& key, T& out, std::uint64_t lo, std::uint64_t hi) {
+    const toml::node* n = take(key);
+    if (!n) return;
+    const auto* v = n->as_integer();
+    if (!v) fail(n, key, "expected an integer, got " + type_name(*n));
+    const std::int64_t x = v->get();
+    if (x < 0 || static_cast<std::uint64_t>(x) < lo || static_cast<std::uint64_t>(x) > hi)
+      fail(n, key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(x));
+    out = static_cast<T>(x);
+  }
+  void boolean(const std::string& key, bool& out) {
+    const toml::node* n = take(key);
+    if (!n) return;
+    const auto* v = n->as_boolean();
+    if (!v) fail(n, key, "expected true or false, got " + type_name(*n));
+    out = v->get();
+  }
+  void string(const std::string& key, std::string& out) {
+    const toml::node* n = take(key);
+    if (!n) return;
+    const auto* v = n->as_string();
+    if (!v) fail(n, key, "expected a string, got " + type_name(*n));
+    out = v->get();
+  }
+  /// A sub-table (inline or not); nullopt when absent.
+  std::optional<Reader> table(const std::string& key) {
+    const toml::node* n = take(key);
+    if (!n) return std::nullopt;
+    const auto* t = n->as_table();
+    if (!t) fail(n, key, "expected a table, got " + type_name(*n));
+    return Reader(*t, dotted(key), source_);
+  }
+  const toml::node* node(const std::string& key) const { return t_.get(key); }
+
+  void finish() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (!read_.count(key)) fail(&v, key, "unknown key");
+    }
+  }
+
+ private:
+  const toml::node* take(const std::string& key) {
+    read_.insert(key);
+    return t_.get(key);
+  }
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a float";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      default: return "a date/time";
+    }
+  }
+
+  const toml::table& t_;
+  std::string path_;
+  const std::string& source_;
+  std::set<std::string> read_;
+};
+
+constexpr std::uint64_t kBig = 1u << 30;
+
+void read_geometry(Reader& r, CacheGeometry& g, bool with_banks) {
+  std::uint32_t kb = g.size_bytes / 1024;
+  r.uint("size_kb", kb, 1, 1u << 20);
+  g.size_bytes = kb * 1024;
+  r.uint("assoc", g.ways, 1, 64);
+  r.uint("line", g.line_bytes, 4, 4096);
+  r.uint("hit_latency", g.hit_latency, 0, 10000);
+  if (with_banks) r.uint("banks", g.banks, 1, 64);
+}
+
+template <class Config>
+void check(Reader& r, const Config& c, const toml::node* where) {
+  if (std::string why = c.validate(); !why.empty()) {
+    const auto colon = why.find(':');
+    r.fail(where, why.substr(0, colon), why.substr(colon + 2));
+  }
+}
+
+void read_unit(Reader& r, UnitTypeMemory& u) {
+  r.uint("count", u.count, 0, 4096);
+  if (auto l1 = r.table("l1")) {
+    read_geometry(*l1, u.l1.geometry, false);
+    l1->finish();
+    check(*l1, u.l1.geometry, r.node("l1"));
+  }
+  if (auto rab = r.table("rab")) {
+    rab->uint("rows", u.l1.rab_rows, 1, 4096);
+    rab->uint("rays_per_row", u.l1.rays_per_row, 1, 4096);
+    rab->finish();
+  }
+  r.finish();
+}
+
+void read_l2(Reader& r, UnitTypeMemory& u) {
+  read_geometry(r, u.l2.geometry, true);
+  r.uint("mshrs", u.l2.mshrs, 1, 4096);
+  r.uint("mshr_merge", u.l2.mshr_merge, 1, 4096);
+  r.finish();
+}
+
+void read_dram(Reader& r, DramConfig& d) {
+  r.uint("channels", d.channels, 1, 64);
+  r.uint("chips_per_channel", d.chips_per_channel, 1, 64);
+  r.uint("bus_bytes_per_chip", d.bus_bytes_per_chip, 1, 64);
+  r.uint("burst_length", d.burst_length, 1, 64);
+  r.uint("data_command_ratio", d.data_command_ratio, 1, 8);
+  r.string("scheduler", d.scheduler);
+  r.uint("sched_queue", d.sched_queue, 1, 4096);
+  r.uint("channel_bit", d.channel_bit, 0, 39);
+  r.string("map", d.map);
+  r.uint("extra_latency", d.extra_latency, 0, kBig);
+  r.boolean("refresh", d.refresh);
+  if (auto t = r.table("timing")) {
+    for (const TimingParam& p : timing_params()) t->uint(p.name, d.timing.*p.member, p.min, 1u << 20);
+    t->finish();
+  }
+  r.finish();
+}
+
+}  // namespace
+
+MemoryConfig parse_memory_config(std::string_view text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(FileLoc{source, static_cast<int>(e.source().begin.line)}, std::string(e.description()));
+  }
+  MemoryConfig c;
+  Reader r(root, "", source);
+  if (auto clock = r.table("clock")) {
+    clock->uint("core_mhz", c.core_mhz, 1, 100000);
+    clock->uint("dram_mhz", c.dram_mhz, 1, 100000);
+    clock->finish();
+  }
+  for (UnitTypeMemory& u : c.units)
+    if (auto t = r.table(u.name)) read_unit(*t, u);
+  if (auto l2 = r.table("l2")) {
+    for (UnitTypeMemory& u : c.units)
+      if (auto t = l2->table(u.name)) {
+        read_l2(*t, u);
+        check(*t, u.l2, l2->node(u.name));
+      }
+    l2->finish();
+  }
+  if (auto ic = r.table("interconnect")) {
+    ic->uint("hop_latency", c.hop_latency, 1, 10000);
+    ic->finish();
+  }
+  if (auto dram = r.table("dram")) {
+    read_dram(*dram, c.dram);
+    if (std::string why = c.dram.validate(); !why.empty()) {
+      const auto colon = why.find(':');
+      std::string key = why.substr(0, colon);
+      const toml::node* where = root.at_path("dram." + key).node();
+      if (!where) where = root.get("dram");
+      throw InputError(FileLoc{source, where ? static_cast<int>(where->source().begin.line) : 0},
+                       "dram." + key + ": " + why.substr(colon + 2));
+    }
+  }
+  if (auto sim = r.table("sim")) {
+    sim->boolean("skip_idle", c.skip_idle);
+    sim->uint("watchdog_cycles", c.watchdog_cycles, 1, std::uint64_t{1} << 40);
+    sim->finish();
+  }
+  r.finish();
+  for (const UnitTypeMemory& u : c.units)
+    if (u.l1.geometry.line_bytes != u.l2.geometry.line_bytes)
+      throw InputError(FileLoc{source, 0}, u.name + ".l1.line: must equal l2." + u.name + ".line (" +
+                                               std::to_string(u.l2.geometry.line_bytes) + ")");
+  if (c.total_units() == 0) throw InputError(FileLoc{source, 0}, "count: at least one unit is needed");
+  return c;
+}
+
+MemoryConfig load_memory_config(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(FileLoc{path.string(), 0}, "cannot read configuration file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_memory_config(ss.str(), path.string());
+}
+
+nlohmann::json to_json(const MemoryConfig& c) {
+  nlohmann::json j;
+  j["clock"] = {{"core_mhz", c.core_mhz}, {"dram_mhz", c.dram_mhz}};
+  for (const UnitTypeMemory& u : c.units) {
+    const CacheGeometry& g = u.l1.geometry;
+    j[u.name] = {{"count", u.count},
+                 {"l1", {{"size_kb", g.size_bytes / 1024}, {"assoc", g.ways}, {"line", g.line_bytes}, {"hit_latency", g.hit_latency}}},
+                 {"rab", {{"rows", u.l1.rab_rows}, {"rays_per_row", u.l1.rays_per_row}}}};
+    const CacheGeometry& h = u.l2.geometry;
+    j["l2"][u.name] = {{"size_kb", h.size_bytes / 1024}, {"assoc", h.ways},         {"line", h.line_bytes},
+                       {"banks", h.banks},               {"hit_latency", h.hit_latency}, {"mshrs", u.l2.mshrs},
+                       {"mshr_merge", u.l2.mshr_merge}};
+  }
+  j["interconnect"] = {{"hop_latency", c.hop_latency}};
+  const DramConfig& d = c.dram;
+  j["dram"] = {{"channels", d.channels},
+               {"chips_per_channel", d.chips_per_channel},
+               {"bus_bytes_per_chip", d.bus_bytes_per_chip},
+               {"burst_length", d.burst_length},
+               {"data_command_ratio", d.data_command_ratio},
+               {"scheduler", d.scheduler},
+               {"sched_queue", d.sched_queue},
+               {"channel_bit", d.channel_bit},
+               {"map", d.map},
+               {"extra_latency", d.extra_latency},
+               {"refresh", d.refresh}};
+  for (const TimingParam& p : timing_params()) j["dram"]["timing"][p.name] = d.timing.*p.member;
+  j["sim"] = {{"skip_idle", c.skip_idle}, {"watchdog_cycles", c.watchdog_cycles}};
+  return j;
+}
+
+}  // namespace lvbrt::sim

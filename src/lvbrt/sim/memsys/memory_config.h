@@ -1,0 +1,51 @@
+#pragma once
+// Configuration of the memory system (tni-simulator.md §4, the memory subset): clocks, the
+// L1 + ray accumulation buffer of each unit type, the L2 of each type, the interconnect hop,
+// the DRAM and the engine knobs. Defaults are the paper's Table 2 caches and the GDDR3
+// preset; `[open]` values in §4 are kept as given there.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "lvbrt/sim/cache/cache_config.h"
+#include "lvbrt/sim/dram/dram_config.h"
+
+namespace lvbrt::sim {
+
+/// One unit type (trv, list, ist): how many units, their L1s and the shared L2.
+struct UnitTypeMemory {
+  std::string name;
+  std::uint32_t count = 0;
+  L1Config l1;
+  L2Config l2;
+};
+
+struct MemoryConfig {
+  std::uint32_t core_mhz = 1000;
+  std::uint32_t dram_mhz = 1000;  ///< [open] the paper says 1 GHz; GPGPU-Sim's config 800
+  std::array<UnitTypeMemory, 3> units = default_units();
+  std::uint32_t hop_latency = 1;  ///< L1 <-> L2 travel, core cycles
+  DramConfig dram;
+  bool skip_idle = true;
+  std::uint64_t watchdog_cycles = 1'000'000;  ///< core cycles without progress before abort
+
+  /// Total units over all types; requesters of a trace are numbered trv, then list, then ist.
+  std::uint32_t total_units() const;
+  /// Table 2: TRV x24 8 KB 2-way / L2 128 KB 2-way; LIST x12 4 KB / 32 KB; IST x12 16 KB 4-way / 128 KB.
+  static std::array<UnitTypeMemory, 3> default_units();
+};
+
+/// Parses TOML text; every key is optional (absent keys keep their defaults), unknown keys
+/// and invalid values throw InputError naming the dotted key, with `source`:line.
+MemoryConfig parse_memory_config(std::string_view text, const std::string& source);
+/// Reads and parses a file (InputError when unreadable).
+MemoryConfig load_memory_config(const std::filesystem::path& path);
+/// The full configuration, in the same key layout as the TOML file.
+nlohmann::json to_json(const MemoryConfig& c);
+
+}  // namespace lvbrt::sim

@@ -1,0 +1,50 @@
+#include "lvbrt/sim/memsys/memory_system.h"
+
+#include <algorithm>
+
+namespace lvbrt::sim {
+
+MemorySystem::MemorySystem(const MemoryConfig& config)
+    : config_(config),
+      core_(ClockDomain::from_mhz(config.core_mhz)),
+      dram_clock_(ClockDomain::from_mhz(config.dram_mhz)),
+      engine_(EngineOptions{config.skip_idle, config.watchdog_cycles * core_.period_ps()}) {
+  dram_ = std::make_unique<Dram>(config.dram, dram_clock_, stats_, "dram");
+  for (std::size_t t = 0; t < config.units.size(); ++t) {
+    const UnitTypeMemory& u = config.units[t];
+    l2s_.push_back(std::make_unique<L2Cache>("l2." + u.name, core_, u.l2, CacheCounters::registered(stats_, "l2." + u.name),
+                                             *dram_, config.hop_latency));
+    const CacheCounters l1_counters = CacheCounters::registered(stats_, "l1." + u.name);
+    for (std::uint32_t i = 0; i < u.count; ++i) {
+      l1s_.push_back(std::make_unique<L1Cache>("l1." + u.name + "[" + std::to_string(i) + "]", core_, u.l1, l1_counters,
+                                               config.hop_latency));
+      unit_type_.push_back(t);
+      l2s_.back()->attach(*l1s_.back());
+    }
+  }
+  for (auto& l1 : l1s_) engine_.add(*l1);
+  for (auto& l2 : l2s_) engine_.add(*l2);
+  engine_.add(*dram_);
+}
+
+MemorySystem::~MemorySystem() = default;
+
+bool MemorySystem::quiescent() const {
+  return std::none_of(l1s_.begin(), l1s_.end(), [](const auto& c) { return c->busy(); }) &&
+         std::none_of(l2s_.begin(), l2s_.end(), [](const auto& c) { return c->busy(); }) && !dram_->busy();
+}
+
+void MemorySystem::finalize(Ps end) {
+  dram_->finalize(end);
+  for (const char* level : {"l1", "l2"})
+    for (const UnitTypeMemory& u : config_.units) {
+      const std::string p = std::string(level) + "." + u.name + ".";
+      const double acc = static_cast<double>(stats_.value(p + "accesses"));
+      stats_.gauge(p + "hit_rate", "hits / accesses") = acc > 0 ? static_cast<double>(stats_.value(p + "hits")) / acc : 0;
+    }
+  stats_.gauge("time.core_cycles", "simulated core cycles") = static_cast<double>(end) / static_cast<double>(core_.period_ps());
+  stats_.gauge("time.dram_cycles", "simulated DRAM cycles") = static_cast<double>(end) / static_cast<double>(dram_clock_.period_ps());
+  stats_.gauge("time.seconds", "simulated seconds") = static_cast<double>(end) * 1e-12;
+}
+
+}  // namespace lvbrt::sim

@@ -1,0 +1,202 @@
+// GDDR3 command timing against the earliest-legal-cycle formulas of tni-simulator.md §1.4
+// and §5.4. Every expectation is computed from the timing table, never pasted.
+
+#include <gtest/gtest.h>
+
+#include "dram_driver.h"
+#include "lvbrt/sim/dram/dram_timing.h"
+
+namespace lvbrt::sim {
+namespace {
+
+using testing::addr_of;
+using testing::DramBench;
+using testing::one_channel;
+using Item = testing::DramDriver::Item;
+
+TEST(DramTiming, DerivedValuesFollowGpgpuSimFormulas) {
+  const DramConfig c;
+  const DramTiming& t = c.timing;
+  const DerivedTiming d = derive_timing(t, c.burst_length, c.data_command_ratio, c.bus_bytes_per_chip, c.chips_per_channel);
+  const std::uint32_t half_bl = c.burst_length / 2;
+  EXPECT_EQ(d.tRTW, t.CL + half_bl + 2 - t.WL);
+  EXPECT_EQ(d.tWTR, t.WL + half_bl + t.tCDLR);
+  EXPECT_EQ(d.tWTP, t.WL + half_bl + t.tWR);
+  EXPECT_EQ(d.tRCDWR, t.tRCD - (t.WL + 1));
+  EXPECT_EQ(d.atom_bytes, c.burst_length * c.bus_bytes_per_chip * c.chips_per_channel);
+  EXPECT_EQ(d.burst_cycles, c.burst_length / c.data_command_ratio);
+  // Peak: one atom per max(tCCD, burst) cycles; for this part 32 B / 2 = 16 B per cycle.
+  EXPECT_DOUBLE_EQ(c.peak_bytes_per_cycle(), static_cast<double>(d.atom_bytes) / std::max(t.tCCD, d.burst_cycles));
+  EXPECT_EQ(t.tRC, t.tRAS + t.tRP) << "the preset's tRC is tRAS + tRP";
+}
+
+TEST(DramTiming, ClosedBankReadIssuesTrcdAfterActivateAndCompletesClPlusBurstLater) {
+  const DramConfig cfg = one_channel();
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  for (std::uint32_t bytes : {32u, 64u, 128u}) {
+    SCOPED_TRACE(bytes);
+    DramBench b(cfg, {{0, addr_of(map, 3, 17), bytes, false}});
+    b.run();
+    const auto acts = b.commands(DramCommand::kActivate);
+    const auto rds = b.commands(DramCommand::kRead);
+    const DerivedTiming& d = b.dram.derived();
+    const std::uint32_t atoms = bytes / d.atom_bytes;
+    ASSERT_EQ(acts.size(), 1u);
+    ASSERT_EQ(rds.size(), atoms);
+    // Enqueued at cycle 0, visible at the next edge, and the bank is closed and idle.
+    EXPECT_EQ(acts[0].cycle, 1u);
+    EXPECT_EQ(rds[0].cycle, acts[0].cycle + cfg.timing.tRCD);
+    for (std::size_t i = 1; i < rds.size(); ++i) EXPECT_EQ(rds[i].cycle, rds[i - 1].cycle + d.col_to_col);
+    EXPECT_EQ(b.driver.done_.at(0), rds.back().cycle + cfg.timing.CL + d.burst_cycles);
+    EXPECT_EQ(b.stats.value("dram.ch0.row_misses"), 1u);
+    EXPECT_EQ(b.stats.value("dram.ch0.bytes"), bytes);
+  }
+}
+
+TEST(DramTiming, RowHitNeedsNoActivate) {
+  const DramConfig cfg = one_channel();
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  DramBench b(cfg, {{0, addr_of(map, 2, 5, 0), 64, false}, {0, addr_of(map, 2, 5, 8), 64, false}, {60, addr_of(map, 2, 5, 16), 32, false}});
+  b.run();
+  EXPECT_EQ(b.commands(DramCommand::kActivate).size(), 1u);
+  EXPECT_EQ(b.commands(DramCommand::kPrecharge).size(), 0u);
+  EXPECT_EQ(b.stats.value("dram.ch0.row_misses"), 1u);
+  EXPECT_EQ(b.stats.value("dram.ch0.row_hits"), 2u);
+  const auto rds = b.commands(DramCommand::kRead);
+  ASSERT_EQ(rds.size(), 5u);
+  const DerivedTiming& d = b.dram.derived();
+  for (std::size_t i = 1; i < 4; ++i) EXPECT_EQ(rds[i].cycle, rds[i - 1].cycle + d.col_to_col) << "back-to-back row hits";
+  // The late row hit: visible at 61, bank open, so RD right away and data CL + burst later.
+  EXPECT_EQ(rds[4].cycle, 61u);
+  EXPECT_EQ(b.driver.done_.at(2), 61u + cfg.timing.CL + d.burst_cycles);
+}
+
+TEST(DramTiming, RowConflictWaitsForTrasThenTrp) {
+  const DramConfig cfg = one_channel();
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  DramBench b(cfg, {{0, addr_of(map, 4, 1), 64, false}, {0, addr_of(map, 4, 2), 64, false}});
+  b.run();
+  const auto acts = b.commands(DramCommand::kActivate);
+  const auto pres = b.commands(DramCommand::kPrecharge);
+  const auto rds = b.commands(DramCommand::kRead);
+  ASSERT_EQ(acts.size(), 2u);
+  ASSERT_EQ(pres.size(), 1u);
+  ASSERT_EQ(rds.size(), 4u);
+  const DerivedTiming& d = b.dram.derived();
+  // PRE at the first cycle both tRAS (from ACT) and tRTP (from the last RD of row 1) allow.
+  EXPECT_EQ(pres[0].cycle, std::max<Cycle>(acts[0].cycle + cfg.timing.tRAS, rds[1].cycle + d.tRTP));
+  // ACT of row 2 when tRP after PRE and tRC after the first ACT have both passed.
+  EXPECT_EQ(acts[1].cycle, std::max<Cycle>(pres[0].cycle + cfg.timing.tRP, acts[0].cycle + cfg.timing.tRC));
+  EXPECT_EQ(acts[1].row, 2u);
+  EXPECT_EQ(rds[2].cycle, acts[1].cycle + cfg.timing.tRCD);
+  EXPECT_EQ(b.stats.value("dram.ch0.row_conflicts"), 1u);
+}
+
+TEST(DramTiming, ActivatesRespectTrrdAcrossBanksAndTrcWithinABank) {
+  const DramConfig cfg = one_channel();
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  std::vector<Item> items;
+  for (std::uint32_t i = 0; i < 64; ++i) items.push_back({0, addr_of(map, i % cfg.timing.nbk, 10 + i), 64, false});
+  DramBench b(cfg, items);
+  b.run();
+  const auto acts = b.commands(DramCommand::kActivate);
+  ASSERT_EQ(acts.size(), items.size());
+  std::map<std::uint32_t, Cycle> last_in_bank;
+  for (std::size_t i = 0; i < acts.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GE(acts[i].cycle, acts[i - 1].cycle + cfg.timing.tRRD) << "ACT " << i;
+    }
+    if (auto it = last_in_bank.find(acts[i].bank); it != last_in_bank.end()) {
+      EXPECT_GE(acts[i].cycle, it->second + cfg.timing.tRC) << "bank " << acts[i].bank;
+    }
+    last_in_bank[acts[i].bank] = acts[i].cycle;
+  }
+  // With every bank ready, the first ACTs are exactly tRRD apart (column commands fall on
+  // other cycles: tRCD and the tCCD steps are not multiples of tRRD here).
+  EXPECT_EQ(acts[1].cycle - acts[0].cycle, cfg.timing.tRRD);
+}
+
+TEST(DramTiming, FourActivateWindowWhenEnabled) {
+  DramConfig cfg = one_channel();
+  cfg.timing.tFAW = 4 * cfg.timing.tRRD + 10;
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  std::vector<Item> items;
+  for (std::uint32_t i = 0; i < 32; ++i) items.push_back({0, addr_of(map, i % cfg.timing.nbk, 3 + i), 32, false});
+  DramBench b(cfg, items);
+  b.run();
+  const auto acts = b.commands(DramCommand::kActivate);
+  ASSERT_EQ(acts.size(), items.size());
+  for (std::size_t i = 4; i < acts.size(); ++i) EXPECT_GE(acts[i].cycle, acts[i - 4].cycle + cfg.timing.tFAW);
+  EXPECT_EQ(acts[4].cycle, acts[0].cycle + cfg.timing.tFAW) << "the window, not tRRD, limits the fifth ACT";
+}
+
+TEST(DramTiming, FrFcfsServesOpenRowFirstFcfsKeepsArrivalOrder) {
+  const DramConfig base = one_channel();
+  const AddressMap map(1, base.channel_bit, base.map, base.timing.nbk);
+  // [A, B, A'] to one bank: A and A' share a row, B is another row.
+  const std::vector<Item> items{{0, addr_of(map, 1, 7, 0), 64, false}, {0, addr_of(map, 1, 9, 0), 64, false},
+                                {0, addr_of(map, 1, 7, 4), 64, false}};
+  for (const char* sched : {"frfcfs", "fcfs"}) {
+    DramConfig cfg = base;
+    cfg.scheduler = sched;
+    DramBench b(cfg, items);
+    b.run();
+    const std::vector<std::uint64_t> expected =
+        std::string(sched) == "frfcfs" ? std::vector<std::uint64_t>{0, 2, 1} : std::vector<std::uint64_t>{0, 1, 2};
+    EXPECT_EQ(b.driver.order_, expected) << sched;
+    EXPECT_EQ(b.commands(DramCommand::kActivate).size(), std::string(sched) == "frfcfs" ? 2u : 3u) << sched;
+  }
+}
+
+TEST(DramTiming, WriteTurnaroundsFollowDerivedValues) {
+  const DramConfig cfg = one_channel();
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  // WR to a closed bank, a RD to the same row, then a RD to another row of that bank.
+  DramBench b(cfg, {{0, addr_of(map, 0, 1, 0), 32, true}, {0, addr_of(map, 0, 1, 4), 32, false}, {0, addr_of(map, 0, 2, 0), 32, false}});
+  b.run();
+  const auto acts = b.commands(DramCommand::kActivate);
+  const auto wrs = b.commands(DramCommand::kWrite);
+  const auto rds = b.commands(DramCommand::kRead);
+  const auto pres = b.commands(DramCommand::kPrecharge);
+  const DerivedTiming& d = b.dram.derived();
+  ASSERT_EQ(wrs.size(), 1u);
+  ASSERT_EQ(rds.size(), 2u);
+  ASSERT_EQ(pres.size(), 1u);
+  EXPECT_EQ(wrs[0].cycle, acts[0].cycle + d.tRCDWR);
+  EXPECT_EQ(rds[0].cycle, std::max<Cycle>(wrs[0].cycle + d.tWTR, acts[0].cycle + cfg.timing.tRCD));
+  EXPECT_EQ(pres[0].cycle, std::max({acts[0].cycle + cfg.timing.tRAS, wrs[0].cycle + d.tWTP, rds[0].cycle + d.tRTP}));
+  EXPECT_EQ(b.driver.done_.at(0), wrs[0].cycle + cfg.timing.WL + d.burst_cycles);
+}
+
+TEST(DramTiming, RefreshClosesBanksAndBlocksForTrfc) {
+  DramConfig cfg = one_channel();
+  cfg.refresh = true;
+  cfg.timing.tREFI = 400;
+  cfg.timing.tRFC = 60;
+  const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
+  std::vector<Item> items;
+  for (std::uint32_t i = 0; i < 600; ++i) items.push_back({0, addr_of(map, (i / 4) % 8, i / 32, i % 32), 64, false});
+  DramBench b(cfg, items);
+  b.run();
+  const auto refs = b.commands(DramCommand::kRefresh);
+  ASSERT_GE(refs.size(), 2u);
+  EXPECT_GE(refs[0].cycle, cfg.timing.tREFI);
+  std::vector<bool> open(cfg.timing.nbk, false);
+  std::size_t ref_i = 0;
+  for (const CommandRecord& c : b.log) {
+    if (c.command == DramCommand::kActivate) open[c.bank] = true;
+    if (c.command == DramCommand::kPrecharge) open[c.bank] = false;
+    if (c.command == DramCommand::kRefresh) {
+      for (bool o : open) EXPECT_FALSE(o) << "REF at " << c.cycle << " with a bank open";
+      ++ref_i;
+    }
+    if (c.command == DramCommand::kActivate && ref_i > 0) {
+      EXPECT_GE(c.cycle, refs[ref_i - 1].cycle + cfg.timing.tRFC);
+    }
+  }
+  for (const auto& [id, n] : b.driver.answers_) EXPECT_EQ(n, 1) << id;
+  EXPECT_EQ(b.driver.answers_.size(), items.size());
+}
+
+}  // namespace
+}  // namespace lvbrt::sim

@@ -1,0 +1,153 @@
+// sim/core: clock domains, timed queues, idle skipping vs ticking every cycle, the watchdog.
+
+#include <gtest/gtest.h>
+
+#include <ostream>
+
+#include "lvbrt/sim/core/engine.h"
+#include "lvbrt/sim/core/stats.h"
+#include "lvbrt/sim/core/timed_queue.h"
+
+namespace lvbrt::sim {
+namespace {
+
+TEST(Clock, PicosecondTimeBaseHandlesUnequalClocks) {
+  const ClockDomain core = ClockDomain::from_mhz(1000), dram = ClockDomain::from_mhz(800);
+  EXPECT_EQ(core.period_ps(), 1'000'000u / 1000);
+  EXPECT_EQ(dram.period_ps(), 1'000'000u / 800);
+  EXPECT_EQ(dram.ps(8), 8 * dram.period_ps());
+  // An event at core cycle 11 (11 ns) is seen by the DRAM at its first edge after 11 ns.
+  const Ps t = core.ps(11);
+  EXPECT_EQ(dram.cycle_after(t), t / dram.period_ps() + 1);
+  EXPECT_GT(dram.ps(dram.cycle_after(t)), t);
+  EXPECT_LE(dram.ps(dram.cycle_after(t) - 1), t);
+  EXPECT_EQ(dram.cycle_at_or_after(dram.ps(5)), 5u);
+  EXPECT_EQ(dram.cycle_after(dram.ps(5)), 6u);
+}
+
+TEST(TimedQueue, EntryPushedAtTIsVisibleAtTPlusDelayAndCapacityIsBounded) {
+  for (Cycle d : {1u, 3u, 10u}) {
+    TimedQueue<int> q(2, d);
+    q.push(5, 42);
+    EXPECT_FALSE(q.ready(5 + d - 1));
+    EXPECT_TRUE(q.ready(5 + d));
+    EXPECT_EQ(q.next_ready(), 5 + d);
+    q.push(6, 43);
+    EXPECT_FALSE(q.can_push());
+    EXPECT_EQ(q.pop(), 42);
+    EXPECT_EQ(q.front(), 43);
+    EXPECT_TRUE(q.can_push());
+  }
+}
+
+// Counts down bursts of work separated by idle gaps; forwards tokens to a sink through a
+// queue. Its results must not depend on whether idle cycles are ticked.
+class Pulser final : public Component {
+ public:
+  Pulser(ClockDomain c, TimedQueue<Cycle>& out) : Component("pulser", c), out_(out) {}
+  void tick(Cycle now) override {
+    now_ = now;
+    if (sent >= 40 || now < next_) return;  // idle tick: nothing changes
+    out_.push(now, now);
+    ++sent;
+    note_progress();
+    next_ = now + (sent % 5 == 0 ? 97 : 3);
+  }
+  Cycle next_active() const override { return sent < 40 ? next_ : kNever; }
+  bool busy() const override { return sent < 40; }
+  void dump(std::ostream& os) const override { os << "sent " << sent; }
+  int sent = 0;
+
+ private:
+  TimedQueue<Cycle>& out_;
+  Cycle next_ = 0, now_ = 0;
+};
+
+class Sink final : public Component {
+ public:
+  Sink(ClockDomain c, TimedQueue<Cycle>& in) : Component("sink", c), in_(in) { in.set_consumer(this); }
+  void tick(Cycle now) override {
+    while (in_.ready(now)) got.push_back({in_.pop(), now});
+  }
+  Cycle next_active() const override { return in_.next_ready(); }
+  bool busy() const override { return !in_.empty(); }
+  void dump(std::ostream& os) const override { os << "queued " << in_.size(); }
+  std::vector<std::pair<Cycle, Cycle>> got;  // (sent at, received at)
+
+ private:
+  TimedQueue<Cycle>& in_;
+};
+
+TEST(Engine, IdleSkippingGivesTheSameResultsAsTickingEveryCycle) {
+  auto run = [](bool skip) {
+    TimedQueue<Cycle> q(64, 4);
+    Pulser p(ClockDomain(1000), q);
+    Sink s(ClockDomain(1250), q);  // a slower clock: receive at its first edge >= visibility
+    Engine e(EngineOptions{skip, 1'000'000'000});
+    e.add(p);
+    e.add(s);
+    e.run_until_idle();
+    return std::make_tuple(s.got, e.now(), e.ticks());
+  };
+  const auto [got_skip, end_skip, ticks_skip] = run(true);
+  const auto [got_all, end_all, ticks_all] = run(false);
+  EXPECT_EQ(got_skip, got_all);
+  EXPECT_EQ(end_skip, end_all);
+  EXPECT_LT(ticks_skip * 5, ticks_all) << "skipping jumps over the idle gaps";
+  ASSERT_EQ(got_skip.size(), 40u);
+  for (auto [sent, received] : got_skip) EXPECT_GE(received * 1250, (sent + 4) * 1000);
+}
+
+class Stuck final : public Component {
+ public:
+  explicit Stuck(bool schedule) : Component("stuck-unit", ClockDomain(1000)), schedule_(schedule) {}
+  void tick(Cycle now) override { now_ = now; }
+  Cycle next_active() const override { return schedule_ ? now_ + 1 : kNever; }
+  bool busy() const override { return true; }
+  void dump(std::ostream& os) const override { os << "holding 1 request forever"; }
+
+ private:
+  bool schedule_;
+  Cycle now_ = 0;
+};
+
+TEST(Engine, WatchdogAbortsWithAStateDump) {
+  Stuck spin(true);
+  Engine e(EngineOptions{true, 5000 * 1000});
+  e.add(spin);
+  try {
+    e.run_until_idle();
+    FAIL() << "expected the watchdog";
+  } catch (const SimulationError& err) {
+    const std::string what = err.what();
+    EXPECT_NE(what.find("watchdog"), std::string::npos) << what;
+    EXPECT_NE(what.find("stuck-unit"), std::string::npos) << what;
+    EXPECT_NE(what.find("holding 1 request forever"), std::string::npos) << what;
+    EXPECT_LE(e.now(), Ps{5002 * 1000});
+  }
+  Stuck dead(false);
+  Engine e2;
+  e2.add(dead);
+  EXPECT_THROW(e2.run_until_idle(), SimulationError) << "busy with nothing scheduled is a deadlock";
+}
+
+TEST(Stats, CountersAreSharedByNameAndNestInJson) {
+  StatsRegistry s;
+  std::uint64_t& a = s.counter("l1.trv.hits");
+  std::uint64_t& b = s.counter("l1.trv.hits");
+  EXPECT_EQ(&a, &b);
+  a += 3;
+  s.gauge("dram.total.bandwidth_gbps") = 1.5;
+  Histogram& h = s.histogram("lat");
+  for (std::uint64_t v = 1; v <= 100; ++v) h.add(v);
+  const nlohmann::json j = s.to_json();
+  EXPECT_EQ(j["l1"]["trv"]["hits"], 3);
+  EXPECT_EQ(j["dram"]["total"]["bandwidth_gbps"], 1.5);
+  EXPECT_EQ(j["lat"]["p99"], 99);
+  EXPECT_EQ(j["lat"]["p50"], 50);
+  EXPECT_DOUBLE_EQ(j["lat"]["mean"].get<double>(), 50.5);
+  EXPECT_THROW(s.gauge("l1.trv.hits"), std::logic_error);
+}
+
+}  // namespace
+}  // namespace lvbrt::sim

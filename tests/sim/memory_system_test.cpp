@@ -1,0 +1,111 @@
+// The assembled memory system: end-to-end latency from the formulas, conservation,
+// determinism and skip equivalence (tni-simulator.md §5.1, §5.6, §5.8).
+
+#include <gtest/gtest.h>
+
+#include "lvbrt/sim/memsys/trace_replay.h"
+
+namespace lvbrt::sim {
+namespace {
+
+std::uint64_t total(const StatsRegistry& s, const MemoryConfig& c, const std::string& key) {
+  std::uint64_t n = 0;
+  for (std::uint32_t ch = 0; ch < c.dram.channels; ++ch) n += s.value("dram.ch" + std::to_string(ch) + "." + key);
+  return n;
+}
+
+// One cold miss: L1 -> hop -> L2 lookup -> DRAM (closed bank) -> L2 -> hop -> L1 replay.
+TEST(MemorySystem, ColdMissLatencyIsTheSumOfItsParts) {
+  for (std::uint32_t dram_mhz : {1000u, 800u}) {
+    SCOPED_TRACE(dram_mhz);
+    MemoryConfig cfg;
+    cfg.dram_mhz = dram_mhz;
+    const std::vector<TraceEntry> trace{{0, 0, 0x40000}};
+    MemorySystem system(cfg);
+    TraceReplay replay(system, trace);
+    system.engine().run([&] { return replay.done(); });
+    const ClockDomain core = system.core_clock(), dram = system.dram_clock();
+    const L2Config& l2 = cfg.units[0].l2;
+    const DerivedTiming& d = system.dram().derived();
+    const Cycle at_l2 = 0 + cfg.hop_latency;
+    const Cycle leaves_l2 = at_l2 + l2.geometry.hit_latency;
+    const Cycle act = dram.cycle_after(core.ps(leaves_l2));
+    const std::uint32_t atoms = l2.geometry.line_bytes / d.atom_bytes;
+    const Cycle last_rd = act + cfg.dram.timing.tRCD + (atoms - 1) * d.col_to_col;
+    const Cycle data = last_rd + cfg.dram.timing.CL + d.burst_cycles;
+    const Cycle back_at_l2 = core.cycle_after(dram.ps(data));
+    const Cycle l1_fill = back_at_l2 + l2.geometry.hit_latency + cfg.hop_latency;
+    EXPECT_EQ(replay.answer_cycles()[0], l1_fill + 1);
+  }
+}
+
+std::vector<TraceEntry> synthetic(const char* kind, std::uint64_t count, std::uint32_t requesters = 48) {
+  SyntheticOptions o;
+  o.kind = kind;
+  o.count = count;
+  o.requesters = requesters;
+  o.footprint = 1u << 24;
+  o.stride = 2048 + 64;
+  return make_synthetic(o);
+}
+
+TEST(MemorySystem, EveryRequestAnsweredOnceAndEverythingDrains) {
+  for (const char* kind : {"stream", "random", "strided"}) {
+    SCOPED_TRACE(kind);
+    const MemoryConfig cfg;
+    const auto trace = synthetic(kind, 30000);
+    MemorySystem system(cfg);
+    TraceReplay replay(system, trace);
+    system.engine().run([&] { return replay.done(); });
+    for (std::size_t i = 0; i < trace.size(); ++i) ASSERT_EQ(replay.answer_counts()[i], 1) << "entry " << i;
+    EXPECT_TRUE(system.quiescent()) << system.engine().dump();
+    for (std::size_t u = 0; u < system.units(); ++u) EXPECT_EQ(system.l1(u).rows_in_use(), 0u);
+    for (std::size_t t = 0; t < 3; ++t) EXPECT_EQ(system.l2(t).mshrs_in_use(), 0u);
+    // Bookkeeping identities between the levels.
+    const StatsRegistry& s = system.stats();
+    std::uint64_t l2_misses = 0;
+    for (const auto& u : cfg.units) {
+      const std::string l1 = "l1." + u.name + ".", l2 = "l2." + u.name + ".";
+      EXPECT_EQ(s.value(l1 + "accesses"), s.value(l1 + "hits") + s.value(l1 + "misses") + s.value(l1 + "merged_misses"));
+      EXPECT_EQ(s.value(l1 + "replays"), s.value(l1 + "misses") + s.value(l1 + "merged_misses"));
+      EXPECT_EQ(s.value(l2 + "accesses"), s.value(l1 + "misses")) << "one L2 lookup per L1 row";
+      EXPECT_EQ(s.value(l2 + "accesses"), s.value(l2 + "hits") + s.value(l2 + "misses") + s.value(l2 + "merged_misses"));
+      EXPECT_EQ(s.value(l2 + "fills"), s.value(l2 + "misses"));
+      l2_misses += s.value(l2 + "misses");
+    }
+    EXPECT_EQ(total(s, cfg, "reads"), l2_misses) << "one DRAM read per L2 miss";
+    EXPECT_EQ(total(s, cfg, "row_hits") + total(s, cfg, "row_misses") + total(s, cfg, "row_conflicts"), l2_misses);
+    EXPECT_EQ(total(s, cfg, "bytes"), l2_misses * cfg.units[0].l2.geometry.line_bytes);
+    EXPECT_EQ(s.value("requests.answered"), trace.size());
+  }
+}
+
+TEST(MemorySystem, DeterministicAcrossRunsAndWithNoSkip) {
+  for (const char* kind : {"random", "strided"}) {
+    SCOPED_TRACE(kind);
+    const auto trace = synthetic(kind, 6000, 12);
+    MemoryConfig cfg;
+    const ReplayRun a = run_replay(cfg, trace), b = run_replay(cfg, trace);
+    cfg.skip_idle = false;
+    const ReplayRun c = run_replay(cfg, trace);
+    EXPECT_EQ(a.stats, b.stats);
+    EXPECT_EQ(a.result.end_ps, b.result.end_ps);
+    EXPECT_EQ(a.stats, c.stats) << "--no-skip must not change anything";
+    EXPECT_EQ(a.result.end_ps, c.result.end_ps);
+    EXPECT_LT(a.result.engine_ticks, c.result.engine_ticks);
+  }
+}
+
+TEST(MemorySystem, TraceGapsAreSkippedAndDoNotTripTheWatchdog) {
+  MemoryConfig cfg;
+  cfg.watchdog_cycles = 1000;
+  const std::vector<TraceEntry> trace{{0, 0, 0x100}, {5'000'000, 0, 0x200}, {5'000'001, 30, 0x100}};
+  MemorySystem system(cfg);
+  TraceReplay replay(system, trace);
+  system.engine().run([&] { return replay.done(); });
+  EXPECT_GE(replay.answer_cycles()[1], 5'000'000u);
+  EXPECT_LT(system.engine().steps(), 1000u);
+}
+
+}  // namespace
+}  // namespace lvbrt::sim

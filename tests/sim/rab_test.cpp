@@ -1,0 +1,180 @@
+// The ray accumulation buffer (L1 MSHR file) and L2 MSHRs (tni-simulator.md §5.3).
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <ostream>
+
+#include "lvbrt/sim/cache/l1_cache.h"
+#include "lvbrt/sim/core/engine.h"
+#include "lvbrt/sim/memsys/trace_replay.h"
+
+namespace lvbrt::sim {
+namespace {
+
+// Stands in for the L2: records line requests and answers each `delay` cycles later.
+class FakeLower final : public Component {
+ public:
+  FakeLower(L1Cache& l1, Cycle delay) : Component("lower", l1.clock()), l1_(l1), delay_(delay) {
+    l1.requests().set_consumer(this);
+  }
+  void tick(Cycle now) override {
+    while (l1_.requests().ready(now)) {
+      const std::uint64_t line = l1_.requests().pop();
+      requests.push_back({now, line});
+      l1_.fills().push_ready(now + delay_, line);
+    }
+  }
+  Cycle next_active() const override { return l1_.requests().next_ready(); }
+  bool busy() const override { return false; }
+  void dump(std::ostream& os) const override { os << requests.size() << " requests"; }
+  std::vector<std::pair<Cycle, std::uint64_t>> requests;
+
+ private:
+  L1Cache& l1_;
+  Cycle delay_;
+};
+
+// Stands in for a unit: issues scripted (cycle, addr) lookups, waits for retry notices after
+// a Stall, and records every answer.
+class Owner final : public Component {
+ public:
+  Owner(L1Cache& l1, std::vector<std::pair<Cycle, std::uint64_t>> script)
+      : Component("owner", l1.clock()), l1_(l1), script_(std::move(script)) {
+    l1.responses().set_consumer(this);
+  }
+  void tick(Cycle now) override {
+    now_ = now;
+    auto& q = l1_.responses();
+    while (q.ready(now) && q.front() == kRetryToken) q.pop(), blocked_ = false, ++retries;
+    if (q.ready(now)) {
+      const std::uint32_t t = q.pop();
+      ++answers[t], answer_cycle[t] = now;
+      return;
+    }
+    if (blocked_ || next_ == script_.size() || script_[next_].first > now) return;
+    const AccessResult r = l1_.access(script_[next_].second, static_cast<std::uint32_t>(next_), now);
+    results.push_back(r);
+    if (r == AccessResult::kStall) {
+      blocked_ = true;
+      return;
+    }
+    if (r == AccessResult::kHit) ++answers[static_cast<std::uint32_t>(next_)], answer_cycle[static_cast<std::uint32_t>(next_)] = now;
+    ++next_;
+  }
+  Cycle next_active() const override {
+    Cycle n = l1_.responses().next_ready();
+    if (!blocked_ && next_ < script_.size()) n = std::min(n, std::max(script_[next_].first, now_ + 1));
+    return n;
+  }
+  bool busy() const override { return answers.size() < script_.size(); }
+  void dump(std::ostream& os) const override { os << answers.size() << " answered"; }
+  std::map<std::uint32_t, int> answers;
+  std::map<std::uint32_t, Cycle> answer_cycle;
+  std::vector<AccessResult> results;
+  int retries = 0;
+
+ private:
+  L1Cache& l1_;
+  std::vector<std::pair<Cycle, std::uint64_t>> script_;
+  std::size_t next_ = 0;
+  bool blocked_ = false;
+  Cycle now_ = 0;
+};
+
+struct Rig {
+  StatsRegistry stats;
+  L1Cache l1;
+  FakeLower lower;
+  Owner owner;
+  Engine engine;
+  Rig(L1Config cfg, Cycle delay, std::vector<std::pair<Cycle, std::uint64_t>> script)
+      : l1("l1", ClockDomain(1000), cfg, CacheCounters::registered(stats, "l1.t")), lower(l1, delay), owner(l1, std::move(script)) {
+    engine.add(owner);
+    engine.add(l1);
+    engine.add(lower);
+  }
+  std::uint64_t n(const char* k) const { return stats.value(std::string("l1.t.") + k); }
+};
+
+L1Config small_l1(std::uint32_t rows, std::uint32_t per_row) {
+  L1Config c;
+  c.geometry = {1024, 2, 64, 0, 1};
+  c.rab_rows = rows;
+  c.rays_per_row = per_row;
+  return c;
+}
+
+TEST(Rab, TwoMissesToOneLineMakeOneRequestAndOneMergedMiss) {
+  const Cycle delay = 20;
+  Rig r(small_l1(4, 4), delay, {{0, 0x1000}, {1, 0x1008}});
+  r.engine.run_until_idle();
+  ASSERT_EQ(r.lower.requests.size(), 1u);
+  EXPECT_EQ(r.lower.requests[0].second, 0x1000u / 64);
+  EXPECT_EQ(r.n("misses"), 1u);
+  EXPECT_EQ(r.n("merged_misses"), 1u);
+  EXPECT_EQ(r.n("accesses"), 2u);
+  // Request reaches the lower level after the hop (1), the fill is visible `delay` later,
+  // the row replays one requester per cycle, each answer visible one cycle after replay.
+  const Cycle fill = r.lower.requests[0].first + delay;
+  EXPECT_EQ(r.owner.answer_cycle.at(0), fill + 1);
+  EXPECT_EQ(r.owner.answer_cycle.at(1), fill + 2);
+  for (const auto& [t, k] : r.owner.answers) EXPECT_EQ(k, 1) << t;
+  EXPECT_EQ(r.l1.rows_in_use(), 0u);
+  EXPECT_FALSE(r.l1.busy());
+}
+
+TEST(Rab, FullRowStallsAndEveryParkedRequesterIsAnsweredOnce) {
+  const std::uint32_t per_row = 3;
+  std::vector<std::pair<Cycle, std::uint64_t>> script;
+  for (std::uint32_t i = 0; i < per_row + 2; ++i) script.push_back({i, 0x4000 + 4 * i});
+  Rig r(small_l1(4, per_row), 30, script);
+  r.engine.run_until_idle();
+  EXPECT_EQ(r.lower.requests.size(), 1u);
+  EXPECT_EQ(r.n("misses"), 1u);
+  EXPECT_EQ(r.n("merged_misses"), per_row - 1);
+  EXPECT_EQ(r.n("stalls"), 1u) << "the owner waits for the retry notice instead of polling";
+  EXPECT_EQ(r.owner.retries, 1);
+  EXPECT_GT(r.n("stall_cycles"), 0u);
+  // After the fill the refused lookup and the last one hit.
+  EXPECT_EQ(r.n("hits"), 2u);
+  EXPECT_EQ(r.n("replays"), per_row);
+  ASSERT_EQ(r.owner.answers.size(), script.size());
+  for (const auto& [t, k] : r.owner.answers) EXPECT_EQ(k, 1) << t;
+  EXPECT_EQ(r.l1.rows_in_use(), 0u);
+}
+
+TEST(Rab, NoFreeRowStallsUntilOneDrains) {
+  const std::uint32_t rows = 2;
+  std::vector<std::pair<Cycle, std::uint64_t>> script;
+  for (std::uint32_t i = 0; i <= rows; ++i) script.push_back({i, 0x10000 + 64 * 1024 * i});
+  Rig r(small_l1(rows, 4), 25, script);
+  r.engine.run_until_idle();
+  EXPECT_EQ(r.n("stalls"), 1u);
+  EXPECT_EQ(r.n("misses"), rows + 1);
+  EXPECT_EQ(r.lower.requests.size(), rows + 1);
+  // The third line's request can only leave after the first row was freed: its fill lands at
+  // first request + delay, the row replays and frees in that cycle, the owner retries next.
+  EXPECT_GE(r.lower.requests[rows].first, r.lower.requests[0].first + 25);
+  for (const auto& [t, k] : r.owner.answers) EXPECT_EQ(k, 1) << t;
+}
+
+TEST(L2Mshr, TwoL1sMissingOneLineShareOneDramRead) {
+  MemoryConfig cfg;
+  const std::vector<TraceEntry> trace{{0, 0, 0x12340}, {0, 1, 0x12348}, {5, 2, 0x12350}};
+  MemorySystem system(cfg);
+  TraceReplay replay(system, trace);
+  system.engine().run([&] { return replay.done(); });
+  const StatsRegistry& s = system.stats();
+  EXPECT_EQ(s.value("l1.trv.misses"), 3u) << "three different L1s";
+  EXPECT_EQ(s.value("l2.trv.misses"), 1u);
+  EXPECT_EQ(s.value("l2.trv.merged_misses"), 2u);
+  std::uint64_t reads = 0;
+  for (std::uint32_t ch = 0; ch < cfg.dram.channels; ++ch) reads += s.value("dram.ch" + std::to_string(ch) + ".reads");
+  EXPECT_EQ(reads, 1u);
+  for (auto n : replay.answer_counts()) EXPECT_EQ(n, 1);
+  EXPECT_TRUE(system.quiescent());
+}
+
+}  // namespace
+}  // namespace lvbrt::sim

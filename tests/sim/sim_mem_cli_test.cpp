@@ -1,0 +1,110 @@
+// `lvbrt sim-mem` end to end: exit codes, one-line errors, text and JSON output, traces.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "lvbrt/sim/memsys/trace.h"
+#include "support/test_scenes.h"
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliRun lvbrt(const std::string& args) {
+  const char* cli = std::getenv("LVBRT_CLI");
+  if (!cli) return {};
+  const std::string base = ::testing::TempDir() + "lvbrt_sim_cli_" + std::to_string(::getpid());
+  const std::string cmd = std::string(cli) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(base + ".out"), slurp(base + ".err")};
+}
+
+#define REQUIRE_CLI() \
+  if (!std::getenv("LVBRT_CLI")) GTEST_SKIP() << "LVBRT_CLI is set by CTest"
+
+TEST(SimMemCli, SyntheticJsonAnswersEveryRequest) {
+  REQUIRE_CLI();
+  for (const char* kind : {"stream", "random", "strided"}) {
+    SCOPED_TRACE(kind);
+    const CliRun r = lvbrt(std::string("sim-mem --synthetic ") + kind + " --count 3000 --requesters 12 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << "no progress output when stderr is not a terminal: " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["stats"]["requests"]["answered"], 3000);
+    EXPECT_EQ(j["result"]["requests"], 3000);
+    EXPECT_EQ(j["config"]["dram"]["timing"]["tRCD"], 12);
+    EXPECT_TRUE(j["stats"]["dram"]["ch0"].contains("bandwidth_gbps"));
+    EXPECT_TRUE(j["stats"]["l1"]["trv"].contains("merged_misses"));
+  }
+}
+
+TEST(SimMemCli, TextTraceAndBinaryRoundTripGiveTheSameStatistics) {
+  REQUIRE_CLI();
+  const std::string trace = lvbrt::testing::test_data("sim/small_trace.txt").string();
+  const CliRun text = lvbrt("sim-mem " + trace);
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("l2 trv"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("GB/s"), std::string::npos);
+  const std::string bin = ::testing::TempDir() + "trace_" + std::to_string(::getpid()) + ".bin";
+  const CliRun a = lvbrt("sim-mem " + trace + " --json --save " + bin);
+  const CliRun b = lvbrt("sim-mem " + bin + " --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["stats"], jb["stats"]);
+  EXPECT_EQ(ja["stats"]["l2"]["trv"]["merged_misses"], 1);
+  EXPECT_EQ(ja["stats"]["l1"]["trv"]["merged_misses"], 1);
+  EXPECT_EQ(ja["stats"]["requests"]["hits"], 1);
+  const CliRun no_skip = lvbrt("sim-mem " + bin + " --json --no-skip");
+  EXPECT_EQ(nlohmann::json::parse(no_skip.out)["stats"], ja["stats"]);
+  std::remove(bin.c_str());
+}
+
+TEST(SimMemCli, BadInputExitsTwoWithOneLine) {
+  REQUIRE_CLI();
+  const std::string data = lvbrt::testing::test_data("sim").string();
+  const std::string bad_trace = ::testing::TempDir() + "bad_" + std::to_string(::getpid()) + ".txt";
+  std::ofstream(bad_trace) << "0 0 0x10\n1 99 0x20\n";
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"sim-mem", "either TRACE or --synthetic"},
+      {"sim-mem --synthetic zigzag", "unknown kind 'zigzag'"},
+      {"sim-mem --synthetic stream --requesters 100", "--requesters"},
+      {"sim-mem --synthetic stream --config " + data + "/unknown_key.toml", "unknown_key.toml:3: error: dram.schedular: unknown key"},
+      {"sim-mem --synthetic stream --config " + data + "/bad_value.toml", "bad_value.toml:2: error: dram.timing.tRCD"},
+      {"sim-mem " + bad_trace, ":2: error: requester 99 out of range (48 units)"},
+      {"sim-mem /no/such/trace.txt", "cannot read trace file"},
+      {"sim-mem --synthetic stream --count abc", "error"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const CliRun r = lvbrt(c.args);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  std::remove(bad_trace.c_str());
+}
+
+}  // namespace
