@@ -11,7 +11,9 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "kd_options.h"
+#include "lvbrt/accel/kdtree_io.h"
 #include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/lvb/lvb_file.h"
 
 namespace lvbrt::cli {
 namespace {
@@ -22,6 +24,7 @@ struct LvbArgs {
   std::string bounds = "cell";
   bool reference = false;
   bool json = false;
+  std::string save;
 };
 
 void run_lvb(const LvbArgs& args) {
@@ -39,6 +42,11 @@ void run_lvb(const LvbArgs& args) {
     if (!(ref->table == hier.table)) throw std::runtime_error("reference and hierarchical LVB bits differ (a bug)");
   }
   const std::size_t all = tree.leaves().size(), nonempty = hier.nonempty_leaves;
+  if (!args.save.empty()) {
+    const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
+    save_lvb(args.save, LvbFile{scene.source, triangles_fingerprint(triangles), lights, bounds, tree, hier.table});
+    std::fprintf(stderr, "lvbrt: wrote the kd-tree and its LVB bits to %s\n", args.save.c_str());
+  }
 
   if (args.json) {
     nlohmann::json j = {{"scene", scene.source}, {"bounds", to_string(bounds)}, {"kd_preset", args.kd.preset},
@@ -92,6 +100,7 @@ void register_lvb(CLI::App& app) {
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box: cell (the paper) or tight")->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   cmd->add_flag("--reference", args->reference, "Also run the paper's O(n^2) reference loop, time it and check the bits agree");
+  cmd->add_option("--save", args->save, "Write the kd-tree and the bits to FILE (for render --lvb-file)");
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
   cmd->callback([args] { run_lvb(*args); });
 }

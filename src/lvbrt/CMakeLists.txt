@@ -25,13 +25,13 @@ lvbrt_add_module(io
 # accel sees only geometry: it is given triangles, never the scene.
 lvbrt_add_module(accel
   SOURCES accel/kdtree_build.cpp accel/kdtree_traverse.cpp accel/kdtree_config.cpp accel/clip.cpp
-          accel/embree_scene.cpp
+          accel/embree_scene.cpp accel/kdtree_io.cpp
   DEPENDS geometry
   LIBS PRIVATE embree)
 
 # lvb: light visibility bits over the kd-tree (uses accel and scene).
 lvbrt_add_module(lvb
-  SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp
+  SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp lvb/lvb_file.cpp
   DEPENDS accel scene)
 
 # render: rays, shading, images (uses accel and scene; never sim).

@@ -80,6 +80,7 @@ class KdTree {
 
  private:
   friend class KdTreeBuilder;
+  friend class KdTreeSerializer;
   void compute_stats();
 
   std::vector<KdNode> nodes_;
