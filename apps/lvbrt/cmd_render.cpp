@@ -1,13 +1,263 @@
-// `lvbrt render`: placeholder until the renderer lands (issue 4).
+// `lvbrt render SCENE -o out.png`: the Whitted renderer (docs/render.md). The PNG and the
+// summary paragraph are the results (summary on stdout, --json FILE for the statistics);
+// warnings and the progress bar go to stderr.
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "kd_options.h"
+#include "lvbrt/accel/embree_scene.h"
+#include "lvbrt/accel/kdtree.h"
+#include "lvbrt/base/stopwatch.h"
+#include "lvbrt/render/image.h"
+#include "lvbrt/render/renderer.h"
 
 namespace lvbrt::cli {
+namespace {
+
+struct RenderArgs {
+  SceneArgs scene;
+  KdArgs kd;
+  std::string output;
+  std::string json;
+  std::string engine = "kdtree";
+  int spp = 1;
+  int max_depth = 5;
+  int threads = 0;
+  int tile_size = 16;
+  bool quiet = false;
+};
+
+struct EngineRun {
+  std::string engine;
+  double build_seconds = 0;
+  std::filesystem::path output;
+  RenderResult result;
+  Image8 png;
+};
+
+/// A one-line bar on stderr, redrawn when the percentage changes; only on a terminal.
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) != 0) {}
+  ~ProgressBar() {
+    if (enabled_ && drawn_) std::fprintf(stderr, "\r\033[K");
+  }
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+
+  RenderProgress callback() {
+    if (!enabled_) return {};
+    return [this](std::size_t done, std::size_t total) {
+      const int percent = static_cast<int>(100 * done / total);
+      const std::lock_guard lock(mutex_);
+      if (percent == last_) return;
+      last_ = percent;
+      drawn_ = true;
+      constexpr int kWidth = 40;
+      const int fill = percent * kWidth / 100;
+      std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(fill, '#').c_str(),
+                   std::string(kWidth - fill, '.').c_str(), percent);
+      std::fflush(stderr);
+    };
+  }
+
+ private:
+  std::string label_;
+  bool enabled_;
+  bool drawn_ = false;
+  int last_ = -1;
+  std::mutex mutex_;
+};
+
+std::filesystem::path engine_output(const std::filesystem::path& out, const std::string& engine, bool both) {
+  if (!both || engine == "kdtree") return out;
+  std::filesystem::path p = out;
+  p.replace_filename(out.stem().string() + "." + engine + out.extension().string());
+  return p;
+}
+
+// Fails before a long render rather than after it.
+void check_writable(const std::filesystem::path& path) {
+  if (path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+  }
+  std::ofstream probe(path, std::ios::binary | std::ios::app);
+  if (!probe) throw UsageError("cannot write '" + path.string() + "'");
+}
+
+double mrays(const RenderStats& s) { return s.wall_seconds > 0 ? double(s.rays_traced()) / s.wall_seconds / 1e6 : 0; }
+
+nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
+  const RenderStats& s = run.result.stats;
+  const LightStats shadow = s.shadow_totals();
+  nlohmann::json lights = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const LightStats& l = s.lights[i];
+    const PointLight& p = scene.lights[i];
+    lights.push_back({{"light", i}, {"name", p.name}, {"position", {p.position.x, p.position.y, p.position.z}},
+                      {"tests", l.tests}, {"traced", l.traced}, {"occluded", l.occluded},
+                      {"skipped_facing_away", l.facing_away}, {"decided_lit", l.decided_lit},
+                      {"decided_occluded", l.decided_occluded}});
+  }
+  const PhaseTimes& t = s.times;
+  const double sum = t.total() > 0 ? t.total() : 1;
+  return {{"engine", run.engine},
+          {"output", run.output.string()},
+          {"build_seconds", run.build_seconds},
+          {"wall_seconds", s.wall_seconds},
+          {"threads", s.threads},
+          {"mrays_per_second", mrays(s)},
+          {"rays",
+           {{"primary", s.primary_rays}, {"reflection", s.reflection_rays}, {"refraction", s.refraction_rays},
+            {"shadow", shadow.traced}, {"total", s.rays_traced()}}},
+          {"shadow_tests", shadow.tests},
+          {"shadow_skipped_facing_away", shadow.facing_away},
+          {"shadow_occluded", shadow.occluded},
+          {"shadow_per_light", lights},
+          {"hits",
+           {{"primary", s.primary_hits}, {"reflection", s.reflection_hits}, {"refraction", s.refraction_hits},
+            {"total", s.hits()}}},
+          {"total_internal_reflections", s.total_internal_reflections},
+          {"cut_off", s.cut_off},
+          {"depth_limited", s.depth_limited},
+          {"thread_seconds",
+           {{"primary", t.primary}, {"secondary", t.secondary}, {"shadow", t.shadow}, {"shading", t.shading},
+            {"total", t.total()}}},
+          {"time_share",
+           {{"primary", t.primary / sum}, {"secondary", t.secondary / sum}, {"shadow", t.shadow / sum},
+            {"shading", t.shading / sum}}}};
+}
+
+void print_summary(const EngineRun& run, const Scene& scene, const RenderArgs& args) {
+  const RenderStats& s = run.result.stats;
+  const LightStats shadow = s.shadow_totals();
+  const PhaseTimes& t = s.times;
+  const double sum = t.total() > 0 ? t.total() : 1;
+  std::printf(
+      "Rendered %s at %dx%d (t = %g), %d spp, max depth %d, with %s on %d threads in %.3f s (build %.3f s): "
+      "%llu primary, %llu reflection, %llu refraction and %llu shadow rays (%llu shadow tests for %zu lights, "
+      "%llu skipped facing away, %llu occluded), %llu hits, %.2f Mrays/s. Time: primary %.1f%%, secondary %.1f%%, "
+      "shadow %.1f%%, shading %.1f%% of %.3f thread-seconds. Wrote %s.\n",
+      scene.source.c_str(), scene.camera.width, scene.camera.height, scene.time, args.spp, args.max_depth,
+      run.engine.c_str(), s.threads, s.wall_seconds, run.build_seconds, (unsigned long long)s.primary_rays,
+      (unsigned long long)s.reflection_rays, (unsigned long long)s.refraction_rays,
+      (unsigned long long)shadow.traced, (unsigned long long)shadow.tests, scene.lights.size(),
+      (unsigned long long)shadow.facing_away, (unsigned long long)shadow.occluded, (unsigned long long)s.hits(),
+      mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum, 100 * t.shadow / sum, 100 * t.shading / sum,
+      t.total(), run.output.string().c_str());
+}
+
+void run_render(const RenderArgs& args) {
+  if (args.engine != "kdtree" && args.engine != "embree" && args.engine != "both")
+    throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
+  const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  const bool both = args.engine == "both";
+  const std::vector<std::string> engines = both ? std::vector<std::string>{"kdtree", "embree"}
+                                                : std::vector<std::string>{args.engine};
+  for (const std::string& e : engines) check_writable(engine_output(args.output, e, both));
+  const KdTreeConfig kd = kd_config(args.kd);  // unknown preset: error before loading
+
+  const LoadedScene loaded = load(args.scene);
+  const Scene& scene = loaded.scene;
+  const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
+  RenderOptions options;
+  options.spp = args.spp;
+  options.max_depth = args.max_depth;
+  options.tile_size = args.tile_size;
+
+  std::vector<EngineRun> runs;
+  for (const std::string& e : engines) {
+    EngineRun& run = runs.emplace_back();
+    run.engine = e;
+    run.output = engine_output(args.output, e, both);
+    ProgressBar bar("render " + e);
+    if (e == "kdtree") {
+      const KdTree tree = KdTree::build(triangles, kd);
+      run.build_seconds = tree.stats().build_seconds;
+      run.result = render(scene, tree, options, bar.callback());
+    } else {
+      const EmbreeScene embree(triangles, threads);
+      run.build_seconds = embree.build_seconds();
+      run.result = render(scene, embree, options, bar.callback());
+    }
+    run.png = to_srgb8(run.result.image);
+    write_png(run.output, run.png);
+  }
+
+  if (!args.quiet) {
+    for (const EngineRun& run : runs) print_summary(run, scene, args);
+    if (both) {
+      const PhaseTimes& a = runs[0].result.stats.times;
+      const PhaseTimes& b = runs[1].result.stats.times;
+      const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
+      std::printf("kdtree / embree time: primary %.2f, secondary %.2f, shadow %.2f, wall %.2f; PSNR %.1f dB.\n",
+                  ratio(a.primary, b.primary), ratio(a.secondary, b.secondary), ratio(a.shadow, b.shadow),
+                  ratio(runs[0].result.stats.wall_seconds, runs[1].result.stats.wall_seconds),
+                  psnr(runs[0].png, runs[1].png));
+    }
+  }
+
+  if (!args.json.empty()) {
+    nlohmann::json j = {{"scene", scene.source}, {"time", scene.time}, {"width", scene.camera.width},
+                        {"height", scene.camera.height}, {"spp", args.spp}, {"max_depth", args.max_depth},
+                        {"tile_size", args.tile_size}, {"threads", threads}, {"triangles", scene.triangles.size()},
+                        {"lights", scene.lights.size()}, {"kd_preset", args.kd.preset}};
+    j["renders"] = nlohmann::json::array();
+    for (const EngineRun& run : runs) j["renders"].push_back(run_json(run, scene));
+    if (both) {
+      const RenderStats& a = runs[0].result.stats;
+      const RenderStats& b = runs[1].result.stats;
+      const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
+      j["comparison"] = {{"psnr_db", psnr(runs[0].png, runs[1].png)},
+                         {"time_ratio_kdtree_over_embree",
+                          {{"primary", ratio(a.times.primary, b.times.primary)},
+                           {"secondary", ratio(a.times.secondary, b.times.secondary)},
+                           {"shadow", ratio(a.times.shadow, b.times.shadow)},
+                           {"wall", ratio(a.wall_seconds, b.wall_seconds)}}}};
+    }
+    std::ofstream out(args.json);
+    if (!out) throw UsageError("--json: cannot write '" + args.json + "'");
+    out << j.dump(2) << '\n';
+  }
+}
+
+}  // namespace
 
 void register_render(CLI::App& app) {
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene to PNG (not yet built)");
-  cmd->callback([] { throw UsageError("render: the renderer is not built yet"); });
+  auto args = std::make_shared<RenderArgs>();
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene to PNG with the Whitted ray tracer");
+  add_scene_options(*cmd, args->scene);
+  add_kd_options(*cmd, args->kd);
+  cmd->add_option("-o,--output", args->output, "Output PNG (with --engine both, Embree's goes to NAME.embree.png)")
+      ->required();
+  cmd->add_option("--engine", args->engine, "Ray engine: kdtree, embree, or both (renders twice, compares)")
+      ->capture_default_str();
+  cmd->add_option("--spp", args->spp, "Samples per pixel, stratified on a fixed pattern")
+      ->check(CLI::Range(1, 4096))->capture_default_str();
+  cmd->add_option("--max-depth", args->max_depth, "Reflection/refraction bounces")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--tile-size", args->tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096))->capture_default_str();
+  cmd->add_option("--json", args->json, "Write statistics as JSON to FILE");
+  cmd->add_flag("--quiet,-q", args->quiet, "Do not print the summary");
+  cmd->callback([args] { run_render(*args); });
 }
 
 }  // namespace lvbrt::cli

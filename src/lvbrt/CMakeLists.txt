@@ -36,7 +36,9 @@ lvbrt_add_module(lvb
 
 # render: rays, shading, images (uses accel and scene; never sim).
 lvbrt_add_module(render
-  SOURCES render/ray_sets.cpp
+  SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
+          render/render_stats.cpp render/render_options.cpp render/renderer.cpp
+  LIBS PRIVATE PkgConfig::STB
   DEPENDS accel scene)
 
 # The hardware simulator (sim/core, sim/cache, sim/dram, later sim/units) has its own file.

@@ -107,7 +107,11 @@ void check_scene(const std::string& spec) {
   Diagnostics diag;
   const Scene scene = snapshot(load_scene(spec, {}, diag), 0);
   const std::vector<TriangleVertices> tris = scene.triangle_vertices();
+#ifdef NDEBUG
   const KdTree kd = KdTree::build(tris);
+#else
+  const KdTree kd = KdTree::build(tris, kdtree_preset("pbrt"));  // builds 3x faster unoptimized
+#endif
   const EmbreeScene embree(tris);
   std::printf("%s: %zu triangles, %zu leaves\n", spec.c_str(), tris.size(), kd.stats().leaves);
 

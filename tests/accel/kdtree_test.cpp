@@ -87,7 +87,9 @@ void expect_matches_brute_force(std::span<const TriangleVertices> tris, std::spa
       ASSERT_LE(p[k], cell.hi[k] + tol) << "ray " << i;
     }
   }
-  if (tris.size() >= 100) EXPECT_GT(hits, rays.size() / 20) << "the workload should hit something";
+  if (tris.size() >= 100) {
+    EXPECT_GT(hits, rays.size() / 20) << "the workload should hit something";
+  }
 }
 
 TEST(KdTreeBruteForce, RandomSoupsOfSeveralSizes) {

@@ -1,0 +1,45 @@
+#pragma once
+// The point where the renderer decides, per hit and per light, whether to trace a shadow ray.
+// The default policy traces every one; LVB culling (issue 5) supplies a policy that answers
+// from the leaf's light visibility bits instead, or shortens the ray, and the renderer counts
+// each outcome per light (render_stats.h).
+
+#include <concepts>
+#include <cstdint>
+
+#include "lvbrt/geometry/ray.h"
+#include "lvbrt/geometry/vec.h"
+
+namespace lvbrt {
+
+/// Everything known about one shadow test when it is decided. Built only for hits that face
+/// the light (the others are counted as facing away and need no decision).
+struct ShadowQuery {
+  Vec3f point;             ///< the hit point on the surface (before the origin offset)
+  Vec3f geometric_normal;  ///< unit, on the light's side
+  std::uint32_t triangle;  ///< index into Scene::triangles
+  std::uint32_t leaf;      ///< RayHit::leaf of the hit (kNoHit for engines without leaves)
+  std::uint32_t light;     ///< index into Scene::lights
+  int depth;               ///< 0 for primary hits, n for the n-th bounce
+};
+
+enum class ShadowDecision : std::uint8_t {
+  kTrace,     ///< trace `ray` (possibly modified by the policy) with the engine's occluded()
+  kLit,       ///< known unoccluded: add the light without a ray
+  kOccluded,  ///< known occluded: skip the light without a ray
+};
+
+/// decide() is called concurrently from all tiles and must not change shared state.
+template <class P>
+concept ShadowPolicy = requires(const P& p, const ShadowQuery& q, Ray& r) {
+  { p.decide(q, r) } -> std::same_as<ShadowDecision>;
+};
+
+/// Traces every shadow ray as proposed: the plain Whitted renderer.
+struct TraceAllShadows {
+  ShadowDecision decide(const ShadowQuery&, Ray&) const { return ShadowDecision::kTrace; }
+};
+
+static_assert(ShadowPolicy<TraceAllShadows>);
+
+}  // namespace lvbrt

@@ -1,0 +1,290 @@
+#pragma once
+// The Whitted integrator, a template over the ray engine and the shadow policy (so both are
+// direct calls in the hot loop). Each tile is traced breadth-first: all rays of one bounce are
+// intersected, then shaded, then their shadow rays are traced, then the next bounce. Whitted
+// shading is a sum of weighted terms, so this gives the same image as recursion, and it lets
+// the phases be timed per tile and bounce with a handful of clock reads instead of one per ray.
+// Tiles share nothing mutable, and each tile's pixels and counters are summed in a fixed order:
+// the image and the counters do not depend on the thread count.
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "lvbrt/base/stopwatch.h"
+#include "lvbrt/render/image.h"
+#include "lvbrt/render/optics.h"
+#include "lvbrt/render/ray_engine.h"
+#include "lvbrt/render/render_options.h"
+#include "lvbrt/render/render_stats.h"
+#include "lvbrt/render/shadow_policy.h"
+#include "lvbrt/render/surface.h"
+#include "lvbrt/scene/pinhole.h"
+#include "lvbrt/scene/scene.h"
+
+namespace lvbrt {
+
+struct RenderResult {
+  Image image;  ///< linear RGB
+  RenderStats stats;
+};
+
+namespace whitted_detail {
+
+inline float max_component(const Rgb& c) { return std::max({c.r, c.g, c.b}); }
+
+/// A ray of the current bounce: the product of the weights on its path and its pixel.
+struct PathRay {
+  Ray ray;
+  Rgb weight;
+  std::uint32_t pixel;  // index in the tile
+  bool refraction;      // kind, for the counters (primary rays: false)
+};
+
+/// A light's contribution that holds unless the ray finds an occluder.
+struct ShadowJob {
+  Ray ray;
+  Rgb contribution;
+  std::uint32_t pixel;
+  std::uint32_t light;
+};
+
+/// Per-thread buffers, reused from tile to tile.
+struct TileScratch {
+  std::vector<PathRay> current, next;
+  std::vector<RayHit> hits;
+  std::vector<ShadowJob> shadows;
+  std::vector<Rgb> accum;
+};
+
+inline double since(std::chrono::steady_clock::time_point& last) {
+  const auto now = std::chrono::steady_clock::now();
+  const double s = std::chrono::duration<double>(now - last).count();
+  last = now;
+  return s;
+}
+
+}  // namespace whitted_detail
+
+template <RayEngine E, ShadowPolicy P = TraceAllShadows>
+class WhittedTracer {
+ public:
+  WhittedTracer(const Scene& scene, const E& engine, const P& policy, const RenderOptions& options)
+      : scene_(scene), engine_(engine), policy_(policy), options_(options), pinhole_(scene.camera),
+        pattern_(sample_pattern(options.spp)) {}
+
+  /// Renders pixels [x0, x1) x [y0, y1) into `image` and adds its counters to `stats`.
+  void render_tile(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
+                   whitted_detail::TileScratch& s) const {
+    using namespace whitted_detail;
+    auto clock = std::chrono::steady_clock::now();
+    const int w = x1 - x0;
+    s.accum.assign(static_cast<std::size_t>(w) * (y1 - y0), Rgb{});
+    s.current.clear();
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        for (const Vec2f& o : pattern_)
+          s.current.push_back({pinhole_.ray(x + double(o.x), y + double(o.y)), Rgb{1, 1, 1},
+                               static_cast<std::uint32_t>((y - y0) * w + (x - x0)), false});
+    stats.primary_rays += s.current.size();
+    trace(s);
+    stats.times.primary += since(clock);
+
+    for (int depth = 0;; ++depth) {
+      s.next.clear();
+      s.shadows.clear();
+      for (std::size_t i = 0; i < s.current.size(); ++i) shade(s.current[i], s.hits[i], depth, s, stats);
+      stats.times.shading += since(clock);
+
+      for (const ShadowJob& job : s.shadows) {
+        if (engine_.occluded(job.ray))
+          ++stats.lights[job.light].occluded;
+        else
+          s.accum[job.pixel] += job.contribution;
+      }
+      stats.times.shadow += since(clock);
+
+      if (s.next.empty()) break;
+      std::swap(s.current, s.next);
+      for (const PathRay& r : s.current) ++(r.refraction ? stats.refraction_rays : stats.reflection_rays);
+      trace(s);
+      stats.times.secondary += since(clock);
+    }
+
+    const float scale = 1.0f / static_cast<float>(pattern_.size());
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) image.at(x, y) = s.accum[static_cast<std::size_t>(y - y0) * w + (x - x0)] * scale;
+    stats.times.shading += since(clock);
+  }
+
+ private:
+  void trace(whitted_detail::TileScratch& s) const {
+    s.hits.resize(s.current.size());
+    for (std::size_t i = 0; i < s.current.size(); ++i) s.hits[i] = engine_.intersect(s.current[i].ray);
+  }
+
+  void shade(const whitted_detail::PathRay& r, const RayHit& hit, int depth, whitted_detail::TileScratch& s,
+             RenderStats& stats) const {
+    using namespace whitted_detail;
+    if (!hit.hit()) {
+      s.accum[r.pixel] += r.weight * scene_.background;
+      return;
+    }
+    ++(depth == 0 ? stats.primary_hits : r.refraction ? stats.refraction_hits : stats.reflection_hits);
+    const SurfacePoint sp = surface_at(scene_, r.ray, hit);
+    const Material& m = *sp.material;
+    const Vec3f& ng = sp.geometric_normal;
+    const Vec3f& ns = sp.shading_normal;
+    s.accum[r.pixel] += r.weight * (scene_.ambient * m.ambient * sp.texture);
+
+    // Direct light: Lambert and Phong (exponent = the file's shine) per unoccluded light.
+    const Rgb diffuse = m.diffuse * sp.texture;
+    const bool has_specular = max_component(m.specular) > 0;
+    const Vec3f view = -r.ray.dir;
+    const Vec3f shadow_org = offset_ray_origin(sp.position, ng, sp.epsilon);
+    for (std::uint32_t li = 0; li < scene_.lights.size(); ++li) {
+      const PointLight& light = scene_.lights[li];
+      LightStats& ls = stats.lights[li];
+      ++ls.tests;
+      const Vec3f lp(light.position);
+      const Vec3f to_light = lp - sp.position;
+      const float dist = length(to_light);
+      const Vec3f l = dist > 0 ? to_light / dist : Vec3f{};
+      const float n_dot_l = dot(ns, l);
+      // Behind the surface (geometrically or for the shading normal): no light, no ray.
+      if (!(dist > 0) || dot(ng, to_light) <= 0 || n_dot_l <= 0) {
+        ++ls.facing_away;
+        continue;
+      }
+      Rgb c = diffuse * n_dot_l;
+      if (has_specular) {
+        const float r_dot_v = dot(reflect(-l, ns), view);
+        if (r_dot_v > 0) c += m.specular * std::pow(r_dot_v, m.shininess);
+      }
+      c = r.weight * light.color * c;
+      Ray shadow;
+      shadow.org = shadow_org;
+      const Vec3f d = lp - shadow_org;
+      const float len = length(d);
+      shadow.dir = len > 0 ? d / len : l;
+      shadow.tmin = sp.epsilon;
+      shadow.tmax = len * (1.0f - 1e-5f);  // never the light's own position
+      const ShadowQuery query{sp.position, ng, hit.triangle, hit.leaf, li, depth};
+      switch (policy_.decide(query, shadow)) {
+        case ShadowDecision::kTrace:
+          ++ls.traced;
+          s.shadows.push_back({shadow, c, r.pixel, li});
+          break;
+        case ShadowDecision::kLit:
+          ++ls.decided_lit;
+          s.accum[r.pixel] += c;
+          break;
+        case ShadowDecision::kOccluded:
+          ++ls.decided_occluded;
+          break;
+      }
+    }
+
+    // Secondary rays: mirror reflection weighted by the specular colour, refraction by T.
+    const bool transmissive = m.transmittance > 0;
+    if (!has_specular && !transmissive) return;
+    if (depth >= options_.max_depth) {
+      ++stats.depth_limited;
+      return;
+    }
+    const Vec3f& d = r.ray.dir;
+    Rgb reflection_weight = r.weight * m.specular;
+    bool tir = false;
+    if (transmissive) {
+      const Rgb weight = r.weight * m.transmittance;
+      const float ior = m.ior > 0 ? m.ior : 1.0f;
+      // Entering when the ray hits the front (winding) side, leaving otherwise.
+      const float eta = sp.front_face ? 1.0f / ior : ior;
+      std::optional<Vec3f> t = refract(d, ns, eta);
+      if (t && dot(*t, ng) >= 0) t = refract(d, ng, eta);  // shading normal bent it outwards
+      if (!t) {
+        tir = true;
+        reflection_weight += weight;  // total internal reflection: the refracted share reflects
+      } else if (max_component(weight) >= options_.min_weight) {
+        Ray ray;
+        ray.org = offset_ray_origin(sp.position, -ng, sp.epsilon);
+        ray.dir = *t;
+        ray.tmin = sp.epsilon;
+        s.next.push_back({ray, weight, r.pixel, true});
+      } else {
+        ++stats.cut_off;
+      }
+    }
+    if (max_component(reflection_weight) >= options_.min_weight) {
+      Vec3f dir = normalize(reflect(d, ns));
+      if (dot(dir, ng) <= 0) dir = normalize(reflect(d, ng));
+      Ray ray;
+      ray.org = offset_ray_origin(sp.position, ng, sp.epsilon);
+      ray.dir = dir;
+      ray.tmin = sp.epsilon;
+      s.next.push_back({ray, reflection_weight, r.pixel, false});
+      stats.total_internal_reflections += tir;
+    } else if (max_component(reflection_weight) > 0) {
+      ++stats.cut_off;
+    }
+  }
+
+  const Scene& scene_;
+  const E& engine_;
+  const P& policy_;
+  RenderOptions options_;
+  Pinhole pinhole_;
+  std::vector<Vec2f> pattern_;
+};
+
+/// Renders `scene` (its camera's view and resolution) with `engine` and `policy`, tiles in
+/// parallel on the current task arena. Throws std::invalid_argument for invalid options.
+template <RayEngine E, ShadowPolicy P = TraceAllShadows>
+RenderResult render_whitted(const Scene& scene, const E& engine, const RenderOptions& options,
+                            const P& policy = {}, const RenderProgress& progress = {}) {
+  if (options.spp < 1 || options.max_depth < 0 || options.tile_size < 1 || !(options.min_weight >= 0))
+    throw std::invalid_argument("render: spp and tile size must be positive, max depth and min weight not negative");
+  Stopwatch wall;
+  const int width = scene.camera.width, height = scene.camera.height;
+  const int ts = options.tile_size;
+  const int tiles_x = (width + ts - 1) / ts, tiles_y = (height + ts - 1) / ts;
+  const std::size_t tiles = static_cast<std::size_t>(tiles_x) * tiles_y;
+  RenderResult result{Image(width, height), {}};
+  std::vector<RenderStats> tile_stats(tiles);
+  for (RenderStats& t : tile_stats) t.lights.resize(scene.lights.size());
+  const WhittedTracer<E, P> tracer(scene, engine, policy, options);
+  tbb::enumerable_thread_specific<whitted_detail::TileScratch> scratch;
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, tiles, 1),
+      [&](const tbb::blocked_range<std::size_t>& range) {
+        whitted_detail::TileScratch& s = scratch.local();
+        for (std::size_t t = range.begin(); t != range.end(); ++t) {
+          const int x0 = static_cast<int>(t % tiles_x) * ts, y0 = static_cast<int>(t / tiles_x) * ts;
+          tracer.render_tile(x0, y0, std::min(x0 + ts, width), std::min(y0 + ts, height), result.image,
+                             tile_stats[t], s);
+          const std::size_t n = done.fetch_add(1) + 1;
+          if (progress) progress(n, tiles);
+        }
+      },
+      tbb::simple_partitioner());
+  result.stats.lights.resize(scene.lights.size());
+  for (const RenderStats& t : tile_stats) result.stats += t;  // tile order: deterministic sums
+  result.stats.wall_seconds = wall.seconds();
+  result.stats.threads = static_cast<int>(std::min<std::size_t>(
+      static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+  return result;
+}
+
+}  // namespace lvbrt
