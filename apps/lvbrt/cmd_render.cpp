@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/render/image.h"
+#include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/lvb/lvb_file.h"
 #include "lvbrt/render/renderer.h"
 
 namespace lvbrt::cli {
@@ -40,6 +43,22 @@ struct RenderArgs {
   int threads = 0;
   int tile_size = 16;
   bool quiet = false;
+  std::string lvb = "off";
+  std::string lvb_bounds = "cell";
+  std::string lvb_file;
+  bool lvb_verify = false;
+  bool lvb_baseline = false;
+};
+
+/// What LVB culling did in a kd-tree render (absent for --lvb off).
+struct LvbRun {
+  LvbMode mode = LvbMode::kOff;
+  LvbBounds bounds = LvbBounds::kCell;
+  bool verified = false;
+  double preprocess_seconds = 0;  ///< 0 when the bits came from --lvb-file
+  std::vector<LvbLightCounts> counts;
+  std::optional<RenderStats> baseline;  ///< the same render with --lvb off (--lvb-baseline)
+  bool identical_to_baseline = false;
 };
 
 struct EngineRun {
@@ -48,7 +67,34 @@ struct EngineRun {
   std::filesystem::path output;
   RenderResult result;
   Image8 png;
+  std::optional<LvbRun> lvb;
 };
+
+nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
+  nlohmann::json lights = nlohmann::json::array();
+  for (std::size_t i = 0; i < lvb.counts.size(); ++i) {
+    const LvbLightCounts& c = lvb.counts[i];
+    const LightStats& l = s.lights[i];
+    const auto share = [&](std::uint64_t n) { return l.tests ? double(n) / double(l.tests) : 0.0; };
+    nlohmann::json row = {{"light", i}, {"shadow_tests", l.tests}, {"culled", c.culled}, {"culling_rate", share(c.culled)}};
+    if (lvb.verified) {
+      // Truly unoccluded tests: traced and clear, plus culled and clear (facing away: not lit).
+      const std::uint64_t unoccluded = (l.traced - l.occluded) + (c.culled - c.truly_blocked);
+      row["wrong_culls"] = c.wrong;
+      row["oracle_unoccluded"] = share(unoccluded);
+      row["culled_over_oracle"] = unoccluded ? double(c.culled) / double(unoccluded) : 0.0;
+    }
+    lights.push_back(row);
+  }
+  nlohmann::json j = {{"mode", to_string(lvb.mode)}, {"bounds", to_string(lvb.bounds)}, {"verified", lvb.verified},
+                      {"preprocess_seconds", lvb.preprocess_seconds}, {"per_light", lights},
+                      {"shadow_seconds", s.times.shadow}};
+  if (lvb.baseline) {
+    j["shadow_seconds_without_lvb"] = lvb.baseline->times.shadow;
+    j["identical_to_lvb_off"] = lvb.identical_to_baseline;
+  }
+  return j;
+}
 
 /// A one-line bar on stderr, redrawn when the percentage changes; only on a terminal.
 class ProgressBar {
@@ -130,6 +176,7 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
           {"shadow_skipped_facing_away", shadow.facing_away},
           {"shadow_occluded", shadow.occluded},
           {"shadow_per_light", lights},
+          {"lvb", run.lvb ? lvb_json(*run.lvb, s) : nlohmann::json(nullptr)},
           {"hits",
            {{"primary", s.primary_hits}, {"reflection", s.reflection_hits}, {"refraction", s.refraction_hits},
             {"total", s.hits()}}},
@@ -163,6 +210,45 @@ void print_summary(const EngineRun& run, const Scene& scene, const RenderArgs& a
       t.total(), run.output.string().c_str());
 }
 
+// The kd-tree render with LVB culling: bits computed here (or loaded with the tree from
+// --lvb-file), optionally verified ray by ray and compared with an unculled render.
+void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& triangles, const KdTreeConfig& kd,
+                     const RenderOptions& options, const RenderArgs& args, LvbMode mode, LvbBounds bounds,
+                     EngineRun& run, ProgressBar& bar) {
+  std::vector<Vec3d> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  LvbRun lvb;
+  lvb.mode = mode;
+  lvb.verified = args.lvb_verify;
+  KdTree built;
+  LvbTable computed;
+  std::optional<LvbFile> file;
+  const KdTree* tree = &built;
+  const LvbTable* table = &computed;
+  if (!args.lvb_file.empty()) {
+    file = load_lvb(args.lvb_file, triangles, lights);
+    tree = &file->tree;
+    table = &file->table;
+    lvb.bounds = file->bounds;
+  } else {
+    built = KdTree::build(triangles, kd);
+    run.build_seconds = built.stats().build_seconds;
+    LvbResult r = compute_lvb(built, lights, {bounds, LvbMethod::kHierarchical});
+    lvb.preprocess_seconds = r.seconds;
+    lvb.bounds = bounds;
+    computed = std::move(r.table);
+  }
+  const LvbShadowPolicy policy(*tree, *table, mode, args.lvb_verify);
+  run.result = render(scene, *tree, options, policy, bar.callback());
+  lvb.counts = policy.counts();
+  if (args.lvb_baseline) {
+    const RenderResult off = render(scene, *tree, options);
+    lvb.baseline = off.stats;
+    lvb.identical_to_baseline = off.image.pixels == run.result.image.pixels;
+  }
+  run.lvb = std::move(lvb);
+}
+
 void run_render(const RenderArgs& args) {
   if (args.engine != "kdtree" && args.engine != "embree" && args.engine != "both")
     throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
@@ -173,6 +259,11 @@ void run_render(const RenderArgs& args) {
                                                 : std::vector<std::string>{args.engine};
   for (const std::string& e : engines) check_writable(engine_output(args.output, e, both));
   const KdTreeConfig kd = kd_config(args.kd);  // unknown preset: error before loading
+  const LvbMode lvb_mode = parse_lvb_mode(args.lvb);
+  const LvbBounds lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
+  if (lvb_mode != LvbMode::kOff && args.engine != "kdtree")
+    throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
+  if (!args.lvb_file.empty() && lvb_mode == LvbMode::kOff) throw UsageError("--lvb-file: also give --lvb paper or exact");
 
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
@@ -188,7 +279,9 @@ void run_render(const RenderArgs& args) {
     run.engine = e;
     run.output = engine_output(args.output, e, both);
     ProgressBar bar("render " + e);
-    if (e == "kdtree") {
+    if (e == "kdtree" && lvb_mode != LvbMode::kOff) {
+      render_with_lvb(scene, triangles, kd, options, args, lvb_mode, lvb_bounds, run, bar);
+    } else if (e == "kdtree") {
       const KdTree tree = KdTree::build(triangles, kd);
       run.build_seconds = tree.stats().build_seconds;
       run.result = render(scene, tree, options, bar.callback());
@@ -257,6 +350,14 @@ void register_render(CLI::App& app) {
   cmd->add_option("--tile-size", args->tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--json", args->json, "Write statistics as JSON to FILE");
   cmd->add_flag("--quiet,-q", args->quiet, "Do not print the summary");
+  auto* lvb = cmd->add_option_group("LVB", "Light visibility bit shadow-test culling (docs/lvb.md)");
+  lvb->add_option("--lvb", args->lvb, "off, paper (bit 0 skips the shadow ray) or exact (bit 0 tests the leaf's own triangles)")
+      ->check(CLI::IsMember({"off", "paper", "exact"}))->capture_default_str();
+  lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
+      ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");
+  lvb->add_flag("--lvb-verify", args->lvb_verify, "Also trace every culled shadow ray and count wrong culls per light");
+  lvb->add_flag("--lvb-baseline", args->lvb_baseline, "Also render with --lvb off: shadow time without LVB, image identity");
   cmd->callback([args] { run_render(*args); });
 }
 

@@ -34,12 +34,12 @@ lvbrt_add_module(lvb
   SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp lvb/lvb_file.cpp
   DEPENDS accel scene)
 
-# render: rays, shading, images (uses accel and scene; never sim).
+# render: rays, shading, images, LVB culling (uses lvb, accel and scene; never sim).
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
-          render/render_stats.cpp render/render_options.cpp render/renderer.cpp
+          render/render_stats.cpp render/render_options.cpp render/renderer.cpp render/lvb_shadow_policy.cpp
   LIBS PRIVATE PkgConfig::STB
-  DEPENDS accel scene)
+  DEPENDS lvb accel scene)
 
 # The hardware simulator (sim/core, sim/cache, sim/dram, later sim/units) has its own file.
 add_subdirectory(sim)

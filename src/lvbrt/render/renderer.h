@@ -4,6 +4,7 @@
 
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
+#include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/render_options.h"
 #include "lvbrt/render/whitted.h"
 #include "lvbrt/scene/scene.h"
@@ -13,6 +14,10 @@ namespace lvbrt {
 /// Renders with our kd-tree, which must have been built over scene.triangle_vertices().
 RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
                     const RenderProgress& progress = {});
+
+/// Renders with our kd-tree and LVB culling (the policy's tree must be `tree`).
+RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
+                    const LvbShadowPolicy& lvb, const RenderProgress& progress = {});
 
 /// Renders with Embree, which must have been built over scene.triangle_vertices().
 RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,

@@ -57,6 +57,7 @@ struct ShadowJob {
   Rgb contribution;
   std::uint32_t pixel;
   std::uint32_t light;
+  bool trace;  ///< false: the policy already knows the light is visible
 };
 
 /// Per-thread buffers, reused from tile to tile.
@@ -107,7 +108,7 @@ class WhittedTracer {
       stats.times.shading += since(clock);
 
       for (const ShadowJob& job : s.shadows) {
-        if (engine_.occluded(job.ray))
+        if (job.trace && engine_.occluded(job.ray))
           ++stats.lights[job.light].occluded;
         else
           s.accum[job.pixel] += job.contribution;
@@ -183,11 +184,13 @@ class WhittedTracer {
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
           ++ls.traced;
-          s.shadows.push_back({shadow, c, r.pixel, li});
+          s.shadows.push_back({shadow, c, r.pixel, li, true});
           break;
         case ShadowDecision::kLit:
+          // Queued like a traced ray so contributions are summed in the same order as
+          // without culling: exact LVB must give a bit-identical image.
           ++ls.decided_lit;
-          s.accum[r.pixel] += c;
+          s.shadows.push_back({shadow, c, r.pixel, li, false});
           break;
         case ShadowDecision::kOccluded:
           ++ls.decided_occluded;

@@ -1,0 +1,62 @@
+#include "lvbrt/render/lvb_shadow_policy.h"
+
+#include "lvbrt/base/error.h"
+
+namespace lvbrt {
+
+LvbMode parse_lvb_mode(const std::string& name) {
+  if (name == "off") return LvbMode::kOff;
+  if (name == "paper") return LvbMode::kPaper;
+  if (name == "exact") return LvbMode::kExact;
+  throw InputError("unknown LVB mode '" + name + "' (expected off, paper or exact)");
+}
+
+const char* to_string(LvbMode mode) {
+  switch (mode) {
+    case LvbMode::kOff: return "off";
+    case LvbMode::kPaper: return "paper";
+    case LvbMode::kExact: return "exact";
+  }
+  return "?";
+}
+
+LvbShadowPolicy::LvbShadowPolicy(const KdTree& tree, const LvbTable& table, LvbMode mode, bool verify)
+    : tree_(tree), table_(table), mode_(mode), verify_(verify),
+      local_(std::vector<LvbLightCounts>(table.light_count())) {}
+
+bool LvbShadowPolicy::occluded_in_leaf(std::uint32_t leaf, const Ray& ray) const {
+  // The same watertight test on the same ray as a full trace, so a triangle of this leaf
+  // blocks here exactly when it would block there.
+  const KdLeaf& l = tree_.leaves()[leaf];
+  const WatertightRay w(ray);
+  TriangleHit h;
+  for (std::uint32_t i = l.first; i < l.first + l.count; ++i)
+    if (intersect_watertight(w, tree_.triangles()[tree_.triangle_indices()[i]], ray.tmin, ray.tmax, h)) return true;
+  return false;
+}
+
+ShadowDecision LvbShadowPolicy::decide(const ShadowQuery& q, Ray& ray) const {
+  if (mode_ == LvbMode::kOff || q.leaf == kNoHit || table_.bit(q.leaf, q.light)) return ShadowDecision::kTrace;
+  LvbLightCounts& c = local_.local()[q.light];
+  ++c.culled;
+  const bool blocked = mode_ == LvbMode::kExact && occluded_in_leaf(q.leaf, ray);
+  if (verify_) {
+    const bool truth = tree_.occluded(ray);
+    c.truly_blocked += truth;
+    c.wrong += truth != blocked;
+  }
+  return blocked ? ShadowDecision::kOccluded : ShadowDecision::kLit;
+}
+
+std::vector<LvbLightCounts> LvbShadowPolicy::counts() const {
+  std::vector<LvbLightCounts> total(table_.light_count());
+  for (const auto& part : local_)
+    for (std::size_t l = 0; l < total.size(); ++l) {
+      total[l].culled += part[l].culled;
+      total[l].truly_blocked += part[l].truly_blocked;
+      total[l].wrong += part[l].wrong;
+    }
+  return total;
+}
+
+}  // namespace lvbrt

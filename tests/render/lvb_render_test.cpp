@@ -1,0 +1,146 @@
+// Render-time LVB culling: exact mode never culls wrongly and gives the image of --lvb off,
+// on random scenes and on the shared scenes at reduced resolution.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "lvbrt/io/scene_loader.h"
+#include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/render/renderer.h"
+#include "support/test_scenes.h"
+
+namespace lvbrt {
+namespace {
+
+#ifdef NDEBUG
+constexpr int kRandomScenes = 200;
+#else
+constexpr int kRandomScenes = 25;
+#endif
+
+// A random triangle soup with random lights (some inside its bounds), seen from outside.
+Scene random_scene(std::mt19937_64& rng) {
+  std::uniform_real_distribution<float> u(-1, 1);
+  Scene s;
+  s.source = "random";
+  const int n = 30 + static_cast<int>(rng() % 200);
+  const float size = 0.1f + 0.3f * float(rng() % 4) / 4;
+  for (int i = 0; i < n; ++i) {
+    const Vec3f c{u(rng), u(rng), u(rng)};
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      t.v[k] = static_cast<std::uint32_t>(s.positions.size());
+      s.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * size);
+    }
+    s.triangles.push_back(t);
+  }
+  Material m;
+  m.specular = Rgb{0.3f, 0.3f, 0.3f};  // some reflection rays, whose hits also use the bits
+  m.shininess = 20;
+  s.materials = {m};
+  s.meshes = {MeshInfo{0, kNoIndex, 0, static_cast<std::uint32_t>(n), FileLoc{"random", 0}}};
+  const int lights = 1 + static_cast<int>(rng() % 4);
+  for (int i = 0; i < lights; ++i) s.lights.push_back({Vec3d{u(rng) * 2.0, u(rng) * 2.0, u(rng) * 2.0}, Rgb{0.5f, 0.5f, 0.5f}, ""});
+  s.camera.from = {3, 2, 4};
+  s.camera.at = {0, 0, 0};
+  s.camera.width = 40;
+  s.camera.height = 30;
+  s.camera.fov_y_deg = 45;
+  s.ambient = Rgb{0.1f, 0.1f, 0.1f};
+  return s;
+}
+
+struct Outcome {
+  std::uint64_t culled = 0, wrong = 0;
+  bool identical = false;
+};
+
+Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, const KdTreeConfig& config, int max_depth) {
+  const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
+  std::vector<Vec3d> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  const LvbResult bits = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
+  RenderOptions options;
+  options.max_depth = max_depth;
+  const RenderResult off = render(scene, tree, options);
+  const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/true);
+  const RenderResult on = render(scene, tree, options, policy);
+  Outcome o;
+  for (const LvbLightCounts& c : policy.counts()) {
+    o.culled += c.culled;
+    o.wrong += c.wrong;
+  }
+  o.identical = off.image.pixels == on.image.pixels;
+  return o;
+}
+
+TEST(LvbRender, ExactModeIsExactOnRandomScenes) {
+  std::mt19937_64 rng(17);
+  std::uint64_t culled = 0;
+  for (int i = 0; i < kRandomScenes; ++i) {
+    const Scene scene = random_scene(rng);
+    const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
+    const Outcome o = render_both_ways(scene, LvbMode::kExact, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
+    ASSERT_EQ(o.wrong, 0u) << "scene " << i;
+    ASSERT_TRUE(o.identical) << "scene " << i;
+    culled += o.culled;
+  }
+  EXPECT_GT(culled, 100u) << "the random scenes should cull some shadow tests";
+}
+
+TEST(LvbRender, PaperModeCullsTheSameTestsAndCountsItsErrors) {
+  std::mt19937_64 rng(23);
+  std::uint64_t wrong = 0;
+  for (int i = 0; i < kRandomScenes / 4; ++i) {
+    const Scene scene = random_scene(rng);
+    const Outcome exact = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, {}, 0);
+    const Outcome paper = render_both_ways(scene, LvbMode::kPaper, LvbBounds::kTight, {}, 0);
+    EXPECT_EQ(paper.culled, exact.culled);
+    EXPECT_LE(paper.wrong, paper.culled);
+    // Without errors the paper's answer is the exact one.
+    if (paper.wrong == 0) {
+      EXPECT_TRUE(paper.identical) << "scene " << i;
+    }
+    wrong += paper.wrong;
+  }
+  std::printf("paper mode: %llu wrong culls over %d random scenes\n", static_cast<unsigned long long>(wrong),
+              kRandomScenes / 4);
+}
+
+void shared_scene(const std::string& spec) {
+  Diagnostics diag;
+  Scene scene = snapshot(load_scene(spec, {}, diag), 0);
+#ifdef NDEBUG
+  scene.camera.width = 192, scene.camera.height = 108;
+#else
+  scene.camera.width = 48, scene.camera.height = 27;
+#endif
+  for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
+    const Outcome o = render_both_ways(scene, LvbMode::kExact, b, kdtree_preset("paper"), 1);
+    EXPECT_EQ(o.wrong, 0u) << spec << " " << to_string(b);
+    EXPECT_TRUE(o.identical) << spec << " " << to_string(b);
+    std::printf("%s %s: %llu shadow tests culled, exact\n", spec.c_str(), to_string(b),
+                static_cast<unsigned long long>(o.culled));
+  }
+}
+
+TEST(LvbRender, SharedScenesKitchen) {
+  LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen.aff");
+  shared_scene(path.string());
+}
+TEST(LvbRender, SharedScenesRobotsPaper) {
+  LVBRT_REQUIRE_SCENE(path, "bart/robots/robots_paper.aff");
+  shared_scene(path.string());
+}
+TEST(LvbRender, SharedScenesBunnyAff) {
+  LVBRT_REQUIRE_SCENE(path, "stanford-bunny/bunny.aff");
+  shared_scene(path.string());
+}
+TEST(LvbRender, Builtins) {
+  shared_scene("builtin:city");
+  shared_scene("builtin:cornell");
+}
+
+}  // namespace
+}  // namespace lvbrt
