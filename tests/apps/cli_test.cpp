@@ -9,33 +9,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "support/test_scenes.h"
+#include "support/cli_runner.h"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using lvbrt::testing::CliRun;
 
 CliRun lvbrt(const std::string& args) {
-  const char* cli = std::getenv("LVBRT_CLI");
-  EXPECT_NE(cli, nullptr) << "LVBRT_CLI is set by CTest";
-  const std::string base = ::testing::TempDir() + "lvbrt_cli_" + std::to_string(::getpid());
-  const std::string cmd = std::string(cli ? cli : "lvbrt") + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
-  const int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
+  EXPECT_NE(std::getenv("LVBRT_CLI"), nullptr) << "LVBRT_CLI is set by CTest";
+  return lvbrt::testing::run_lvbrt(args);
 }
 
 TEST(Cli, HelpAndVersionSucceed) {

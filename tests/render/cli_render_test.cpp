@@ -14,41 +14,22 @@
 
 #include "lvbrt/io/image_reader.h"
 
+#include "support/cli_runner.h"
+
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using lvbrt::testing::CliRun;
+using lvbrt::testing::read_text;
 
 std::filesystem::path temp(const std::string& name) {
   return std::filesystem::path(::testing::TempDir()) / ("lvbrt_render_" + std::to_string(::getpid()) + "_" + name);
 }
 
-CliRun lvbrt(const std::string& args) {
-  const std::string cli = std::getenv("LVBRT_CLI");
-  const std::string base = temp("run").string();
-  const std::string cmd = cli + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
-  const int raw = std::system(cmd.c_str());
-  CliRun r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
+CliRun lvbrt(const std::string& args) { return lvbrt::testing::run_lvbrt(args); }
 
-#define REQUIRE_CLI()                                                      \
-  if (!std::getenv("LVBRT_CLI")) GTEST_SKIP() << "LVBRT_CLI not set (run through ctest)"
 
 TEST(RenderCli, WritesPngJsonAndSummary) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   const auto png = temp("cornell.png"), json = temp("cornell.json");
   const CliRun r = lvbrt("render builtin:cornell -o " + png.string() + " --width 40 --height 30 --spp 4 --max-depth 3 --threads 2 --json " +
                          json.string());
@@ -58,7 +39,7 @@ TEST(RenderCli, WritesPngJsonAndSummary) {
   const lvbrt::Texture image = lvbrt::read_texture(png, "out");
   EXPECT_EQ(image.width, 40);
   EXPECT_EQ(image.height, 30);
-  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
   EXPECT_EQ(j["spp"], 4);
   EXPECT_EQ(j["threads"], 2);
   const nlohmann::json& run = j["renders"][0];
@@ -82,13 +63,13 @@ TEST(RenderCli, WritesPngJsonAndSummary) {
 }
 
 TEST(RenderCli, BothEnginesCompare) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   const auto png = temp("cornell2.png"), json = temp("cornell2.json");
   const CliRun r = lvbrt("render builtin:cornell -o " + png.string() + " --width 32 --height 18 --engine both --json " + json.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto embree_png = temp("cornell2.embree.png");
   EXPECT_TRUE(std::filesystem::exists(embree_png));
-  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
   ASSERT_EQ(j["renders"].size(), 2u);
   EXPECT_EQ(j["renders"][1]["engine"], "embree");
   EXPECT_TRUE(j["comparison"].contains("time_ratio_kdtree_over_embree"));
@@ -99,7 +80,7 @@ TEST(RenderCli, BothEnginesCompare) {
 }
 
 TEST(RenderCli, UsageErrorsExitTwo) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   const auto png = temp("x.png"), file = temp("a_file");
   std::ofstream(file) << "not a folder";
   for (const std::string& args : {"render builtin:city -o " + png.string() + " --engine optix",

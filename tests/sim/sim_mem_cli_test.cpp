@@ -12,36 +12,18 @@
 #include <nlohmann/json.hpp>
 
 #include "lvbrt/sim/memsys/trace.h"
-#include "support/test_scenes.h"
+#include "support/cli_runner.h"
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
+using lvbrt::testing::CliRun;
+using lvbrt::testing::read_text;
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+CliRun lvbrt(const std::string& args) { return lvbrt::testing::run_lvbrt(args); }
 
-CliRun lvbrt(const std::string& args) {
-  const char* cli = std::getenv("LVBRT_CLI");
-  if (!cli) return {};
-  const std::string base = ::testing::TempDir() + "lvbrt_sim_cli_" + std::to_string(::getpid());
-  const std::string cmd = std::string(cli) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(base + ".out"), slurp(base + ".err")};
-}
-
-#define REQUIRE_CLI() \
-  if (!std::getenv("LVBRT_CLI")) GTEST_SKIP() << "LVBRT_CLI is set by CTest"
 
 TEST(SimMemCli, SyntheticJsonAnswersEveryRequest) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   for (const char* kind : {"stream", "random", "strided"}) {
     SCOPED_TRACE(kind);
     const CliRun r = lvbrt(std::string("sim-mem --synthetic ") + kind + " --count 3000 --requesters 12 --json");
@@ -57,7 +39,7 @@ TEST(SimMemCli, SyntheticJsonAnswersEveryRequest) {
 }
 
 TEST(SimMemCli, TextTraceAndBinaryRoundTripGiveTheSameStatistics) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   const std::string trace = lvbrt::testing::test_data("sim/small_trace.txt").string();
   const CliRun text = lvbrt("sim-mem " + trace);
   ASSERT_EQ(text.status, 0) << text.err;
@@ -79,7 +61,7 @@ TEST(SimMemCli, TextTraceAndBinaryRoundTripGiveTheSameStatistics) {
 }
 
 TEST(SimMemCli, BadInputExitsTwoWithOneLine) {
-  REQUIRE_CLI();
+  LVBRT_REQUIRE_CLI();
   const std::string data = lvbrt::testing::test_data("sim").string();
   const std::string bad_trace = ::testing::TempDir() + "bad_" + std::to_string(::getpid()) + ".txt";
   std::ofstream(bad_trace) << "0 0 0x10\n1 99 0x20\n";

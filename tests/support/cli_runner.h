@@ -1,0 +1,47 @@
+#pragma once
+// Running the `lvbrt` executable from tests: CTest passes its path in $LVBRT_CLI.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "support/test_scenes.h"
+
+namespace lvbrt::testing {
+
+struct CliRun {
+  int status = -1;  ///< exit status, -1 if killed by a signal
+  std::string out, err;
+};
+
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `$LVBRT_CLI args` (args in shell syntax) with stdin from /dev/null.
+inline CliRun run_lvbrt(const std::string& args) {
+  const char* cli = std::getenv("LVBRT_CLI");
+  if (!cli) return {};
+  const std::string base = ::testing::TempDir() + "lvbrt_cli_" + std::to_string(::getpid());
+  const std::string cmd = std::string(cli) + " " + args + " >" + base + ".out 2>" + base + ".err </dev/null";
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_text(base + ".out"), read_text(base + ".err")};
+}
+
+}  // namespace lvbrt::testing
+
+/// Skips a test when the CLI's path is unknown (not run through CTest); fails under CI=true.
+#define LVBRT_REQUIRE_CLI()                                                              \
+  if (!std::getenv("LVBRT_CLI")) {                                                       \
+    if (::lvbrt::testing::running_in_ci()) FAIL() << "LVBRT_CLI not set under CI";       \
+    GTEST_SKIP() << "LVBRT_CLI not set (run the test through ctest)";                    \
+  }
