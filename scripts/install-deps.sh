@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # fuzzing (libFuzzer ships with clang's runtime)
   clang libclang-rt-14-dev
+  # scripts/paper-tables.sh formats its tables with Python
+  python3
 )
 
 missing=()
