@@ -86,7 +86,7 @@ TEST(LvbRender, ExactModeIsExactOnRandomScenes) {
     ASSERT_TRUE(o.identical) << "scene " << i;
     culled += o.culled;
   }
-  EXPECT_GT(culled, 100u) << "the random scenes should cull some shadow tests";
+  EXPECT_GT(culled, std::uint64_t(kRandomScenes / 4)) << "the random scenes should cull some shadow tests";
 }
 
 TEST(LvbRender, PaperModeCullsTheSameTestsAndCountsItsErrors) {
