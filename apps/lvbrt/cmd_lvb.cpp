@@ -32,8 +32,7 @@ void run_lvb(const LvbArgs& args) {
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
   const KdTree tree = KdTree::build(scene.triangle_vertices(), kd_config(args.kd));
-  std::vector<Vec3d> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  const std::vector<Vec3d> lights = scene.light_positions();
 
   const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
   std::optional<LvbResult> ref;

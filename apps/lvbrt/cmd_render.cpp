@@ -215,8 +215,7 @@ void print_summary(const EngineRun& run, const Scene& scene, const RenderArgs& a
 void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& triangles, const KdTreeConfig& kd,
                      const RenderOptions& options, const RenderArgs& args, LvbMode mode, LvbBounds bounds,
                      EngineRun& run, ProgressBar& bar) {
-  std::vector<Vec3d> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  const std::vector<Vec3d> lights = scene.light_positions();
   LvbRun lvb;
   lvb.mode = mode;
   lvb.verified = args.lvb_verify;

@@ -273,8 +273,7 @@ std::uint64_t shared_scene_agreement(const std::string& spec) {
   config.max_depth = 14;
 #endif
   const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
-  std::vector<Vec3d> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  const std::vector<Vec3d> lights = scene.light_positions();
   std::uint64_t total = 0;
   for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
     const LvbResult ref = compute_lvb(tree, lights, {b, LvbMethod::kReference});

@@ -58,8 +58,7 @@ struct Outcome {
 
 Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, const KdTreeConfig& config, int max_depth) {
   const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
-  std::vector<Vec3d> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(l.position);
+  const std::vector<Vec3d> lights = scene.light_positions();
   const LvbResult bits = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
   RenderOptions options;
   options.max_depth = max_depth;

@@ -9,9 +9,8 @@ namespace lvbrt {
 
 std::string read_file_bytes(const std::filesystem::path& path, const FileLoc& referenced_from) {
   const auto fail = [&](const std::string& why) -> std::string {
-    const std::string msg = "cannot read '" + path.string() + "': " + why;
     if (referenced_from.file.empty()) throw InputError(FileLoc{path.string(), 0}, why);
-    throw InputError(referenced_from, msg);
+    throw InputError(referenced_from, "cannot read '" + path.string() + "': " + why);
   };
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);

@@ -1,5 +1,6 @@
 #include "lvbrt/render/ray_sets.h"
 
+#include "lvbrt/base/splitmix64.h"
 #include "lvbrt/scene/pinhole.h"
 
 namespace lvbrt {
@@ -35,15 +36,8 @@ std::vector<Ray> shadow_rays(std::span<const Ray> rays, std::span<const RayHit> 
 }
 
 std::vector<Ray> random_rays(const Aabbf& box, std::size_t count, std::uint64_t seed) {
-  // splitmix64: identical sequences everywhere, unlike std:: distributions.
-  std::uint64_t state = seed;
-  const auto uniform = [&] {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return static_cast<float>(z >> 40) * (1.0f / 16777216.0f);
-  };
+  SplitMix64 rng(seed);
+  const auto uniform = [&] { return rng.uniform(); };
   const auto point = [&] {
     const Vec3f e = box.extent();
     const float x = uniform(), y = uniform(), z = uniform();

@@ -9,6 +9,7 @@
 
 #include "lvbrt/base/diagnostics.h"
 #include "lvbrt/base/error.h"
+#include "lvbrt/base/splitmix64.h"
 #include "lvbrt/scene/tessellate.h"
 
 namespace lvbrt {
@@ -19,23 +20,17 @@ namespace {
 // correctly rounded divisions; FMA contraction therefore cannot change a bit. Only the
 // spheres go through sin/cos (tessellate.cpp).
 
-/// splitmix64: tiny, fixed output on every platform (std:: distributions are not).
+/// The platform-independent generator with the draws the city needs.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  explicit Rng(std::uint64_t seed) : gen_(seed) {}
   /// Integer in [0, n).
-  int below(int n) { return static_cast<int>((next() >> 11) % static_cast<std::uint64_t>(n)); }
+  int below(int n) { return static_cast<int>((gen_.next() >> 11) % static_cast<std::uint64_t>(n)); }
   /// One of the 65 values lo + (hi − lo)·k/64: exact when lo and hi are on a 1/64 grid.
   double grid(double lo, double hi) { return lo + (hi - lo) * below(65) / 64.0; }
 
  private:
-  std::uint64_t state_;
+  SplitMix64 gen_;
 };
 
 struct Builder {

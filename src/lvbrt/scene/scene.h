@@ -64,6 +64,12 @@ struct Scene {
   }
   /// Box of all triangle vertices (empty when there are no triangles).
   Aabbf bounds() const;
+  /// Light positions in light order (what the LVB preprocess takes).
+  std::vector<Vec3d> light_positions() const {
+    std::vector<Vec3d> out;
+    for (const PointLight& l : lights) out.push_back(l.position);
+    return out;
+  }
   /// The corners of every triangle, in triangle order (what acceleration structures take).
   std::vector<TriangleVertices> triangle_vertices() const;
 };
