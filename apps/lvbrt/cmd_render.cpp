@@ -25,6 +25,7 @@
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/render/image.h"
+#include "lvbrt/render/light_test_map.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/lvb/lvb_file.h"
 #include "lvbrt/render/renderer.h"
@@ -48,6 +49,8 @@ struct RenderArgs {
   std::string lvb_file;
   bool lvb_verify = false;
   bool lvb_baseline = false;
+  int lvb_debug_light = -1;
+  std::string lvb_debug_image;
 };
 
 /// What LVB culling did in a kd-tree render (absent for --lvb off).
@@ -68,6 +71,9 @@ struct EngineRun {
   RenderResult result;
   Image8 png;
   std::optional<LvbRun> lvb;
+  std::filesystem::path debug_image;  ///< --lvb-debug-light's picture (kd-tree run only)
+  int debug_light = -1;
+  LightTestTotals debug_totals;
 };
 
 nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
@@ -130,6 +136,20 @@ class ProgressBar {
   std::mutex mutex_;
 };
 
+// out.png -> out.lvb-light2.png, unless --lvb-debug-image names the file.
+std::filesystem::path debug_image_path(const RenderArgs& args) {
+  if (!args.lvb_debug_image.empty()) return args.lvb_debug_image;
+  std::filesystem::path p = args.output;
+  p.replace_filename(p.stem().string() + ".lvb-light" + std::to_string(args.lvb_debug_light) + p.extension().string());
+  return p;
+}
+
+nlohmann::json debug_json(const EngineRun& run) {
+  const LightTestTotals& t = run.debug_totals;
+  return {{"light", run.debug_light}, {"image", run.debug_image.string()}, {"primary_tests", t.tests},
+          {"culled", t.culled}, {"wrong_culls", t.wrong}, {"pixels_with_culls", t.pixels_culled}};
+}
+
 std::filesystem::path engine_output(const std::filesystem::path& out, const std::string& engine, bool both) {
   if (!both || engine == "kdtree") return out;
   std::filesystem::path p = out;
@@ -177,6 +197,7 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
           {"shadow_occluded", shadow.occluded},
           {"shadow_per_light", lights},
           {"lvb", run.lvb ? lvb_json(*run.lvb, s) : nlohmann::json(nullptr)},
+          {"lvb_debug", run.debug_image.empty() ? nlohmann::json(nullptr) : debug_json(run)},
           {"hits",
            {{"primary", s.primary_hits}, {"reflection", s.reflection_hits}, {"refraction", s.refraction_hits},
             {"total", s.hits()}}},
@@ -208,6 +229,13 @@ void print_summary(const EngineRun& run, const Scene& scene, const RenderArgs& a
       (unsigned long long)shadow.facing_away, (unsigned long long)shadow.occluded, (unsigned long long)s.hits(),
       mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum, 100 * t.shadow / sum, 100 * t.shading / sum,
       t.total(), run.output.string().c_str());
+  if (!run.debug_image.empty()) {
+    const LightTestTotals& d = run.debug_totals;
+    std::printf("Light %d at primary hits: %llu of %llu tests culled (%llu wrong), in %llu pixels; wrote %s "
+                "(green: culled correctly, red: culled wrongly, grey: traced).\n",
+                args.lvb_debug_light, (unsigned long long)d.culled, (unsigned long long)d.tests,
+                (unsigned long long)d.wrong, (unsigned long long)d.pixels_culled, run.debug_image.string().c_str());
+  }
 }
 
 // The kd-tree render with LVB culling: bits computed here (or loaded with the tree from
@@ -263,6 +291,11 @@ void run_render(const RenderArgs& args) {
   if (lvb_mode != LvbMode::kOff && args.engine != "kdtree")
     throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
   if (!args.lvb_file.empty() && lvb_mode == LvbMode::kOff) throw UsageError("--lvb-file: also give --lvb paper or exact");
+  if (args.lvb_debug_light >= 0 && args.engine != "kdtree")
+    throw UsageError("--lvb-debug-light: needs the kd-tree (--engine kdtree)");
+  if (!args.lvb_debug_image.empty() && args.lvb_debug_light < 0)
+    throw UsageError("--lvb-debug-image: also give --lvb-debug-light K");
+  if (args.lvb_debug_light >= 0) check_writable(debug_image_path(args));
 
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
@@ -271,6 +304,10 @@ void run_render(const RenderArgs& args) {
   options.spp = args.spp;
   options.max_depth = args.max_depth;
   options.tile_size = args.tile_size;
+  if (args.lvb_debug_light >= static_cast<int>(scene.lights.size()))
+    throw UsageError("--lvb-debug-light: " + std::to_string(args.lvb_debug_light) + " is not a light of " + scene.source +
+                     " (it has " + std::to_string(scene.lights.size()) + ", numbered from 0)");
+  options.light_map = args.lvb_debug_light;
 
   std::vector<EngineRun> runs;
   for (const std::string& e : engines) {
@@ -291,6 +328,12 @@ void run_render(const RenderArgs& args) {
     }
     run.png = to_srgb8(run.result.image);
     write_png(run.output, run.png);
+    if (!run.result.light_map.empty()) {
+      run.debug_image = debug_image_path(args);
+      run.debug_light = args.lvb_debug_light;
+      run.debug_totals = light_test_totals(run.result.light_map);
+      write_png(run.debug_image, light_test_map_image(run.png, run.result.light_map));
+    }
   }
 
   if (!args.quiet) {
@@ -357,6 +400,10 @@ void register_render(CLI::App& app) {
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");
   lvb->add_flag("--lvb-verify", args->lvb_verify, "Also trace every culled shadow ray and count wrong culls per light");
   lvb->add_flag("--lvb-baseline", args->lvb_baseline, "Also render with --lvb off: shadow time without LVB, image identity");
+  lvb->add_option("--lvb-debug-light", args->lvb_debug_light,
+                  "Also write a picture of light K's tests at primary hits: green culled, red culled wrongly (checked by a full ray), grey traced")
+      ->check(CLI::NonNegativeNumber);
+  lvb->add_option("--lvb-debug-image", args->lvb_debug_image, "File for --lvb-debug-light's picture (default OUT.lvb-lightK.png)");
   cmd->callback([args] { run_render(*args); });
 }
 

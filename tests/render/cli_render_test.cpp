@@ -79,6 +79,28 @@ TEST(RenderCli, BothEnginesCompare) {
   std::filesystem::remove(json);
 }
 
+TEST(RenderCli, LvbDebugLightWritesTheTintedPicture) {
+  LVBRT_REQUIRE_CLI();
+  const auto png = temp("city_dbg.png"), json = temp("city_dbg.json");
+  const auto picture = temp("city_dbg.lvb-light1.png");
+  const CliRun r = lvbrt("render builtin:city -o " + png.string() + " --width 64 --height 36 --max-depth 0 --kd-preset paper --lvb exact " +
+                         "--lvb-bounds tight --lvb-debug-light 1 --json " + json.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const lvbrt::Texture image = lvbrt::read_texture(picture, "out");
+  EXPECT_EQ(image.width, 64);
+  EXPECT_EQ(image.height, 36);
+  const nlohmann::json j = nlohmann::json::parse(read_text(json));
+  const nlohmann::json& d = j["renders"][0]["lvb_debug"];
+  EXPECT_EQ(d["light"], 1);
+  EXPECT_EQ(d["image"], picture.string());
+  EXPECT_EQ(d["wrong_culls"], 0);  // exact mode
+  // With primary rays only, the map's tests are all of the light's tests.
+  EXPECT_EQ(d["primary_tests"], j["renders"][0]["shadow_per_light"][1]["tests"]);
+  EXPECT_EQ(d["culled"], j["renders"][0]["lvb"]["per_light"][1]["culled"]);
+  EXPECT_NE(r.out.find("Light 1 at primary hits"), std::string::npos) << r.out;
+  for (const auto& p : {png, json, picture}) std::filesystem::remove(p);
+}
+
 TEST(RenderCli, UsageErrorsExitTwo) {
   LVBRT_REQUIRE_CLI();
   const auto png = temp("x.png"), file = temp("a_file");
@@ -88,6 +110,9 @@ TEST(RenderCli, UsageErrorsExitTwo) {
                                   "render builtin:city -o " + png.string() + " --max-depth -1",
                                   "render builtin:city -o " + (file / "x.png").string() + " --width 8 --height 8",
                                   "render builtin:city -o " + png.string() + " --kd-preset nope",
+                                  "render builtin:city -o " + png.string() + " --width 8 --height 8 --lvb-debug-light 99",
+                                  "render builtin:city -o " + png.string() + " --engine embree --lvb-debug-light 0",
+                                  "render builtin:city -o " + png.string() + " --lvb-debug-image y.png",
                                   std::string("render builtin:city")}) {
     const CliRun r = lvbrt(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;

@@ -7,6 +7,7 @@
 
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
 #include "support/test_scenes.h"
 
@@ -105,6 +106,64 @@ TEST(LvbRender, PaperModeCullsTheSameTestsAndCountsItsErrors) {
   }
   std::printf("paper mode: %llu wrong culls over %d random scenes\n", static_cast<unsigned long long>(wrong),
               kRandomScenes / 4);
+}
+
+// The light-test map tallies exactly what the counters count for that light at primary hits,
+// and its wrong culls are those found by --lvb-verify; turning it on changes no pixel.
+TEST(LvbRender, LightTestMapMatchesTheCounters) {
+  std::mt19937_64 rng(31);
+  std::uint64_t culled = 0;
+  for (int i = 0; i < kRandomScenes / 4; ++i) {
+    const Scene scene = random_scene(rng);
+    const KdTree tree = KdTree::build(scene.triangle_vertices());
+    const LvbResult bits = compute_lvb(tree, scene.light_positions(), {LvbBounds::kTight, LvbMethod::kHierarchical});
+    for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {
+      RenderOptions options;
+      options.max_depth = 0;  // every test is at a primary hit
+      const LvbShadowPolicy plain_policy(tree, bits.table, mode, true);
+      const RenderResult plain = render(scene, tree, options, plain_policy);
+      options.light_map = static_cast<int>(i % scene.lights.size());
+      const LvbShadowPolicy policy(tree, bits.table, mode, true);
+      const RenderResult mapped = render(scene, tree, options, policy);
+      ASSERT_EQ(mapped.image.pixels, plain.image.pixels) << "scene " << i;
+      ASSERT_EQ(mapped.light_map.size(), plain.image.pixels.size());
+      LightTestTally sum;
+      for (const LightTestTally& t : mapped.light_map) sum += t;
+      const LightStats& ls = mapped.stats.lights[options.light_map];
+      const LvbLightCounts c = policy.counts()[options.light_map];
+      EXPECT_EQ(sum.facing_away, ls.facing_away);
+      EXPECT_EQ(sum.traced(), ls.traced);
+      EXPECT_EQ(sum.traced_blocked, ls.occluded);
+      EXPECT_EQ(sum.culled(), c.culled);
+      EXPECT_EQ(sum.culled_wrong, c.wrong);
+      EXPECT_EQ(sum.culled_blocked + (mode == LvbMode::kPaper ? 0u : sum.culled_wrong), ls.decided_occluded);
+      if (mode == LvbMode::kExact) {
+        EXPECT_EQ(sum.culled_wrong, 0u);
+      }
+      const LightTestTotals totals = light_test_totals(mapped.light_map);
+      EXPECT_EQ(totals.tests, ls.tests);
+      culled += totals.culled;
+    }
+  }
+  EXPECT_GT(culled, 0u) << "the random scenes should cull some primary-hit tests";
+}
+
+TEST(LvbRender, LightTestMapImageTints) {
+  Image8 rendered{3, 1, {100, 100, 100, 100, 100, 100, 100, 100, 100}};
+  LightTestTally traced, right, wrong;
+  traced.traced_lit = 1;
+  right.culled_lit = 1;
+  wrong.culled_wrong = 1;
+  const std::vector<LightTestTally> map{traced, right, wrong};
+  const Image8 out = light_test_map_image(rendered, map);
+  EXPECT_EQ(out.rgb[0], 60);  // grey, dimmed: 0.6 x 100
+  EXPECT_EQ(out.rgb[1], 60);
+  EXPECT_EQ(out.rgb[2], 60);
+  EXPECT_GT(out.rgb[4], 150);  // green
+  EXPECT_LT(out.rgb[3], 30);
+  EXPECT_GT(out.rgb[6], 150);  // red
+  EXPECT_LT(out.rgb[7], 30);
+  EXPECT_THROW(light_test_map_image(rendered, std::span(map).first(2)), std::invalid_argument);
 }
 
 void shared_scene(const std::string& spec) {

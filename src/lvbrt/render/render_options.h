@@ -18,6 +18,9 @@ struct RenderOptions {
   float min_weight = 1.0f / 256.0f;
   /// Tile edge in pixels; tiles are the unit of parallel work.
   int tile_size = 16;
+  /// Index of a light whose primary-hit shadow tests are tallied per pixel
+  /// (RenderResult::light_map, light_test_map.h); -1: none.
+  int light_map = -1;
 };
 
 /// Called after each finished tile with (tiles done, tiles in all), from worker threads

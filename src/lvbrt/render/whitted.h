@@ -18,11 +18,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 #include <vector>
 
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/render/image.h"
+#include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/optics.h"
 #include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/render_options.h"
@@ -37,6 +39,7 @@ namespace lvbrt {
 struct RenderResult {
   Image image;  ///< linear RGB
   RenderStats stats;
+  std::vector<LightTestTally> light_map;  ///< one per pixel when RenderOptions::light_map is set
 };
 
 namespace whitted_detail {
@@ -57,7 +60,8 @@ struct ShadowJob {
   Rgb contribution;
   std::uint32_t pixel;
   std::uint32_t light;
-  bool trace;  ///< false: the policy already knows the light is visible
+  bool trace;   ///< false: the policy already knows the light is visible
+  bool mapped;  ///< a test of the light-test map (RenderOptions::light_map)
 };
 
 /// Per-thread buffers, reused from tile to tile.
@@ -66,6 +70,7 @@ struct TileScratch {
   std::vector<RayHit> hits;
   std::vector<ShadowJob> shadows;
   std::vector<Rgb> accum;
+  std::vector<LightTestTally> map;  // per tile pixel, when the light-test map is on
 };
 
 inline double since(std::chrono::steady_clock::time_point& last) {
@@ -84,13 +89,15 @@ class WhittedTracer {
       : scene_(scene), engine_(engine), policy_(policy), options_(options), pinhole_(scene.camera),
         pattern_(sample_pattern(options.spp)) {}
 
-  /// Renders pixels [x0, x1) x [y0, y1) into `image` and adds its counters to `stats`.
+  /// Renders pixels [x0, x1) x [y0, y1) into `image` and adds its counters to `stats`;
+  /// fills the tile's part of `light_map` (one tally per image pixel) unless it is empty.
   void render_tile(int x0, int y0, int x1, int y1, Image& image, RenderStats& stats,
-                   whitted_detail::TileScratch& s) const {
+                   std::span<LightTestTally> light_map, whitted_detail::TileScratch& s) const {
     using namespace whitted_detail;
     auto clock = std::chrono::steady_clock::now();
     const int w = x1 - x0;
     s.accum.assign(static_cast<std::size_t>(w) * (y1 - y0), Rgb{});
+    s.map.assign(light_map.empty() ? 0 : s.accum.size(), LightTestTally{});
     s.current.clear();
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x)
@@ -108,10 +115,12 @@ class WhittedTracer {
       stats.times.shading += since(clock);
 
       for (const ShadowJob& job : s.shadows) {
-        if (job.trace && engine_.occluded(job.ray))
+        const bool blocked = job.trace && engine_.occluded(job.ray);
+        if (blocked)
           ++stats.lights[job.light].occluded;
         else
           s.accum[job.pixel] += job.contribution;
+        if (job.mapped) tally(job, blocked, s.map[job.pixel]);
       }
       stats.times.shadow += since(clock);
 
@@ -125,10 +134,22 @@ class WhittedTracer {
     const float scale = 1.0f / static_cast<float>(pattern_.size());
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) image.at(x, y) = s.accum[static_cast<std::size_t>(y - y0) * w + (x - x0)] * scale;
+    if (!light_map.empty())
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+          light_map[static_cast<std::size_t>(y) * image.width + x] = s.map[static_cast<std::size_t>(y - y0) * w + (x - x0)];
     stats.times.shading += since(clock);
   }
 
  private:
+  // A mapped test's outcome; a culled one is checked against the full shadow ray.
+  void tally(const whitted_detail::ShadowJob& job, bool blocked, LightTestTally& t) const {
+    if (job.trace)
+      ++(blocked ? t.traced_blocked : t.traced_lit);
+    else
+      ++(engine_.occluded(job.ray) ? t.culled_wrong : t.culled_lit);
+  }
+
   void trace(whitted_detail::TileScratch& s) const {
     s.hits.resize(s.current.size());
     for (std::size_t i = 0; i < s.current.size(); ++i) s.hits[i] = engine_.intersect(s.current[i].ray);
@@ -156,6 +177,7 @@ class WhittedTracer {
     for (std::uint32_t li = 0; li < scene_.lights.size(); ++li) {
       const PointLight& light = scene_.lights[li];
       LightStats& ls = stats.lights[li];
+      const bool mapped = depth == 0 && !s.map.empty() && li == static_cast<std::uint32_t>(options_.light_map);
       ++ls.tests;
       const Vec3f lp(light.position);
       const Vec3f to_light = lp - sp.position;
@@ -165,6 +187,7 @@ class WhittedTracer {
       // Behind the surface (geometrically or for the shading normal): no light, no ray.
       if (!(dist > 0) || dot(ng, to_light) <= 0 || n_dot_l <= 0) {
         ++ls.facing_away;
+        if (mapped) ++s.map[r.pixel].facing_away;
         continue;
       }
       Rgb c = diffuse * n_dot_l;
@@ -184,16 +207,17 @@ class WhittedTracer {
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
           ++ls.traced;
-          s.shadows.push_back({shadow, c, r.pixel, li, true});
+          s.shadows.push_back({shadow, c, r.pixel, li, true, mapped});
           break;
         case ShadowDecision::kLit:
           // Queued like a traced ray so contributions are summed in the same order as
           // without culling: exact LVB must give a bit-identical image.
           ++ls.decided_lit;
-          s.shadows.push_back({shadow, c, r.pixel, li, false});
+          s.shadows.push_back({shadow, c, r.pixel, li, false, mapped});
           break;
         case ShadowDecision::kOccluded:
           ++ls.decided_occluded;
+          if (mapped) ++(engine_.occluded(shadow) ? s.map[r.pixel].culled_blocked : s.map[r.pixel].culled_wrong);
           break;
       }
     }
@@ -257,12 +281,15 @@ RenderResult render_whitted(const Scene& scene, const E& engine, const RenderOpt
                             const P& policy = {}, const RenderProgress& progress = {}) {
   if (options.spp < 1 || options.max_depth < 0 || options.tile_size < 1 || !(options.min_weight >= 0))
     throw std::invalid_argument("render: spp and tile size must be positive, max depth and min weight not negative");
+  if (options.light_map >= 0 && (options.light_map >= static_cast<int>(scene.lights.size()) || options.spp > 0xffff))
+    throw std::invalid_argument("render: the light-test map needs an existing light and at most 65535 spp");
   Stopwatch wall;
   const int width = scene.camera.width, height = scene.camera.height;
   const int ts = options.tile_size;
   const int tiles_x = (width + ts - 1) / ts, tiles_y = (height + ts - 1) / ts;
   const std::size_t tiles = static_cast<std::size_t>(tiles_x) * tiles_y;
-  RenderResult result{Image(width, height), {}};
+  RenderResult result{Image(width, height), {}, {}};
+  if (options.light_map >= 0) result.light_map.resize(static_cast<std::size_t>(width) * height);
   std::vector<RenderStats> tile_stats(tiles);
   for (RenderStats& t : tile_stats) t.lights.resize(scene.lights.size());
   const WhittedTracer<E, P> tracer(scene, engine, policy, options);
@@ -275,7 +302,7 @@ RenderResult render_whitted(const Scene& scene, const E& engine, const RenderOpt
         for (std::size_t t = range.begin(); t != range.end(); ++t) {
           const int x0 = static_cast<int>(t % tiles_x) * ts, y0 = static_cast<int>(t / tiles_x) * ts;
           tracer.render_tile(x0, y0, std::min(x0 + ts, width), std::min(y0 + ts, height), result.image,
-                             tile_stats[t], s);
+                             tile_stats[t], result.light_map, s);
           const std::size_t n = done.fetch_add(1) + 1;
           if (progress) progress(n, tiles);
         }
