@@ -116,6 +116,7 @@ void register_bench(CLI::App& app) {
   accel->add_option("--random-rays", args->random_rays, "Number of random rays")->check(CLI::Range(1, 100000000))->capture_default_str();
   accel->add_flag("--json", args->json, "Print JSON on stdout");
   accel->callback([args] { run_accel(*args); });
+  register_bench_lvb(*bench);
 }
 
 }  // namespace lvbrt::cli

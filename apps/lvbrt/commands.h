@@ -15,6 +15,8 @@ void register_lvb(CLI::App& app);
 
 /// `lvbrt bench accel SCENE`: kd-tree against Embree.
 void register_bench(CLI::App& app);
+/// `lvbrt bench lvb SCENE`: the shadow pass with LVB culling against Embree (under `bench`).
+void register_bench_lvb(CLI::App& bench);
 
 /// `lvbrt sim-mem TRACE | --synthetic KIND`: the simulated memory system on a trace.
 void register_sim_mem(CLI::App& app);

@@ -38,7 +38,7 @@ lvbrt_add_module(lvb
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
           render/render_stats.cpp render/render_options.cpp render/renderer.cpp render/lvb_shadow_policy.cpp
-          render/light_test_map.cpp
+          render/light_test_map.cpp render/shadow_workload.cpp
   LIBS PRIVATE PkgConfig::STB
   DEPENDS lvb accel scene)
 

@@ -1,0 +1,159 @@
+// `lvbrt bench lvb SCENE`: the shadow pass with LVB culling off, paper and exact against
+// Embree's rtcOccluded1, on the shadow tests a render makes, in one run (issue 5).
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "kd_options.h"
+#include "lvbrt/accel/embree_scene.h"
+#include "lvbrt/base/stopwatch.h"
+#include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/render/lvb_shadow_policy.h"
+#include "lvbrt/render/shadow_workload.h"
+
+namespace lvbrt::cli {
+namespace {
+
+struct BenchLvbArgs {
+  SceneArgs scene;
+  KdArgs kd;
+  std::string bounds = "tight";
+  int max_depth = 0;
+  int threads = 0;
+  int repeats = 3;
+  bool json = false;
+};
+
+/// One timed way of answering the shadow tests.
+struct PassTime {
+  std::string name;
+  std::size_t rays = 0;  ///< full shadow rays traced
+  double seconds = 0;    ///< best of the repeats
+};
+
+// Best wall time of `answer(i)` for i in [0, n), in parallel; answers land in `blocked`.
+template <class Answer>
+double best_parallel_seconds(int repeats, std::size_t n, std::vector<std::uint8_t>& blocked, Answer&& answer) {
+  blocked.assign(n, 0);
+  double best = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    Stopwatch clock;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) blocked[i] = answer(i);
+    });
+    best = std::min(best, clock.seconds());
+  }
+  return best;
+}
+
+std::size_t count_differences(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) n += a[i] != b[i];
+  return n;
+}
+
+void run_bench_lvb(const BenchLvbArgs& args) {
+  const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  const LvbBounds bounds = parse_lvb_bounds(args.bounds);
+  const KdTreeConfig config = kd_config(args.kd);
+  const LoadedScene loaded = load(args.scene);
+  const Scene& scene = loaded.scene;
+  const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
+  const KdTree tree = KdTree::build(triangles, config);
+  const LvbResult bits = compute_lvb(tree, scene.light_positions(), {bounds, LvbMethod::kHierarchical});
+  const EmbreeScene embree(triangles, threads);
+
+  RenderOptions options;
+  options.max_depth = args.max_depth;
+  const std::vector<ShadowTest> tests = record_shadow_tests(scene, tree, options);
+  std::vector<std::size_t> bit_one;  // the tests LVB still traces in full
+  for (std::size_t i = 0; i < tests.size(); ++i)
+    if (bits.table.bit(tests[i].query.leaf, tests[i].query.light)) bit_one.push_back(i);
+  const std::size_t n = tests.size();
+
+  std::vector<PassTime> passes;
+  std::vector<std::uint8_t> off, paper, exact, scratch;
+  passes.push_back({"kd-tree, LVB off", n, best_parallel_seconds(args.repeats, n, off, [&](std::size_t i) {
+                      return tree.occluded(tests[i].ray);
+                    })});
+  const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& blocked) {
+    const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
+    return best_parallel_seconds(args.repeats, n, blocked, [&](std::size_t i) {
+      Ray ray = tests[i].ray;
+      switch (policy.decide(tests[i].query, ray)) {
+        case ShadowDecision::kTrace: return tree.occluded(ray);
+        case ShadowDecision::kOccluded: return true;
+        case ShadowDecision::kLit: break;
+      }
+      return false;
+    });
+  };
+  passes.push_back({"kd-tree, LVB paper", bit_one.size(), with_policy(LvbMode::kPaper, paper)});
+  passes.push_back({"kd-tree, LVB exact", bit_one.size(), with_policy(LvbMode::kExact, exact)});
+  passes.push_back({"Embree, all rays", n, best_parallel_seconds(args.repeats, n, scratch, [&](std::size_t i) {
+                      return embree.occluded(tests[i].ray);
+                    })});
+  const std::size_t embree_differences = count_differences(off, scratch);
+  passes.push_back({"Embree, bit-1 rays", bit_one.size(),
+                    best_parallel_seconds(args.repeats, bit_one.size(), scratch, [&](std::size_t i) {
+                      return embree.occluded(tests[bit_one[i]].ray);
+                    })});
+  const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
+  if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
+
+  const double base = passes[0].seconds, peer = passes[3].seconds;
+  const double culled = n ? 1.0 - double(bit_one.size()) / double(n) : 0.0;
+  if (args.json) {
+    nlohmann::json j = {{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
+                        {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
+                        {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
+                        {"embree_disagreements", embree_differences}, {"repeats", args.repeats}};
+    for (const PassTime& p : passes)
+      j["passes"].push_back({{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
+                             {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
+                             {"speedup_over_embree_all", p.seconds > 0 ? peer / p.seconds : 0.0}});
+    std::cout << j.dump(2) << '\n';
+    return;
+  }
+  std::printf("%s: %zu shadow tests (hits facing a light, max depth %d), %zu lights, kd preset '%s' (%zu leaves), "
+              "%s bounds, %d threads\n",
+              scene.source.c_str(), n, args.max_depth, scene.lights.size(), args.kd.preset.c_str(), tree.leaves().size(),
+              to_string(bounds), threads);
+  std::printf("LVB culls %.2f%% of the tests; paper mode answered %zu wrongly; Embree disagreed with the kd-tree on %zu\n",
+              100 * culled, paper_wrong, embree_differences);
+  std::printf("%-20s %12s %10s %10s %12s\n", "", "full rays", "time", "vs off", "vs Embree");
+  for (const PassTime& p : passes)
+    std::printf("%-20s %12zu %8.3f s %9.2fx %11.2fx\n", p.name.c_str(), p.rays, p.seconds, base / p.seconds, peer / p.seconds);
+  std::printf("vs X = X's time / this time (> 1: faster); best of %d runs each\n", args.repeats);
+}
+
+}  // namespace
+
+void register_bench_lvb(CLI::App& bench) {
+  auto args = std::make_shared<BenchLvbArgs>();
+  CLI::App* cmd = bench.add_subcommand("lvb", "Shadow pass with LVB off, paper and exact vs Embree rtcOccluded1, same tests, same threads");
+  add_scene_options(*cmd, args->scene);
+  add_kd_options(*cmd, args->kd);
+  cmd->add_option("--lvb-bounds", args->bounds, "Leaf box for the bits: cell or tight")
+      ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  cmd->add_option("--max-depth", args->max_depth, "Bounces whose hits also make shadow tests (0: primary only, as in the paper)")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print JSON on stdout");
+  cmd->callback([args] { run_bench_lvb(*args); });
+}
+
+}  // namespace lvbrt::cli

@@ -1,0 +1,64 @@
+// `lvbrt bench lvb`: the shadow-pass benchmark runs on the renderer's own shadow tests and
+// reports consistent counts for every pass.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "support/cli_runner.h"
+
+namespace {
+
+using lvbrt::testing::CliRun;
+
+TEST(BenchCli, LvbShadowPassCountsMatchTheRender) {
+  LVBRT_REQUIRE_CLI();
+  // The city with tight boxes culls some tests even at this size (cornell culls none).
+  const std::string scene = "builtin:city --width 48 --height 36 --kd-preset paper";
+  const CliRun bench = lvbrt::testing::run_lvbrt("bench lvb " + scene + " --lvb-bounds tight --repeats 1 --threads 2 --json");
+  ASSERT_EQ(bench.status, 0) << bench.err;
+  const nlohmann::json b = nlohmann::json::parse(bench.out);
+  const auto json_path = std::filesystem::path(::testing::TempDir()) / ("lvbrt_bench_" + std::to_string(::getpid()) + ".json");
+  const auto png = std::filesystem::path(::testing::TempDir()) / ("lvbrt_bench_" + std::to_string(::getpid()) + ".png");
+  const CliRun render = lvbrt::testing::run_lvbrt("render " + scene + " --max-depth 0 --lvb paper --lvb-bounds tight -o " +
+                                                  png.string() + " --json " + json_path.string());
+  ASSERT_EQ(render.status, 0) << render.err;
+  const nlohmann::json r = nlohmann::json::parse(lvbrt::testing::read_text(json_path));
+  std::filesystem::remove(json_path);
+  std::filesystem::remove(png);
+
+  // The benchmark's tests are the render's tests that face their light; its culls are the render's.
+  std::uint64_t facing = 0, culled = 0;
+  for (const auto& l : r["renders"][0]["shadow_per_light"])
+    facing += l["tests"].get<std::uint64_t>() - l["skipped_facing_away"].get<std::uint64_t>();
+  for (const auto& l : r["renders"][0]["lvb"]["per_light"]) culled += l["culled"].get<std::uint64_t>();
+  const std::uint64_t tests = b["shadow_tests"];
+  ASSERT_GT(tests, 0u);
+  EXPECT_EQ(tests, facing);
+  EXPECT_GT(culled, 0u);
+  const nlohmann::json& p = b["passes"];
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_EQ(p[0]["rays_traced"].get<std::uint64_t>(), tests);               // off
+  EXPECT_EQ(p[1]["rays_traced"].get<std::uint64_t>(), tests - culled);      // paper
+  EXPECT_EQ(p[2]["rays_traced"], p[1]["rays_traced"]);                      // exact traces the same bit-1 rays
+  EXPECT_EQ(p[3]["rays_traced"].get<std::uint64_t>(), tests);               // Embree, all
+  EXPECT_EQ(p[4]["rays_traced"], p[1]["rays_traced"]);                      // Embree, bit 1
+  EXPECT_NEAR(b["culled_share"].get<double>(), double(culled) / double(tests), 1e-12);
+  EXPECT_LE(b["paper_wrong_culls"].get<std::uint64_t>(), culled);
+  for (const auto& pass : p) EXPECT_GT(pass["seconds"].get<double>(), 0.0);
+}
+
+TEST(BenchCli, LvbRejectsBadOptions) {
+  LVBRT_REQUIRE_CLI();
+  for (const char* args : {"bench lvb builtin:cornell --lvb-bounds box", "bench lvb builtin:cornell --repeats 0",
+                           "bench lvb builtin:cornell --kd-preset nope", "bench lvb"}) {
+    const CliRun r = lvbrt::testing::run_lvbrt(args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+    EXPECT_EQ(r.out, "") << args;
+  }
+}
+
+}  // namespace
