@@ -110,8 +110,11 @@ std::vector<TriangleVertices> random_scene(std::mt19937_64& rng, std::size_t n, 
   std::vector<TriangleVertices> tris;
   const Vec3f o{float(offset), float(-offset), float(offset * 0.5)};
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3f c = Vec3f{u(rng), u(rng), u(rng)} * float(1 + offset * 1e-6) + o;
-    const auto corner = [&] { return c + Vec3f{u(rng), u(rng), u(rng)} * size; };
+    // Far from the origin the scene grows with the offset (a 2 km city 1000 km away): the
+    // margins scale with the largest coordinate, and must still leave something to cull.
+    const float spread = float(1 + offset * 1e-3);
+    const Vec3f c = Vec3f{u(rng), u(rng), u(rng)} * spread + o;
+    const auto corner = [&] { return c + Vec3f{u(rng), u(rng), u(rng)} * (size * spread); };
     tris.push_back({corner(), corner(), corner()});
   }
   return tris;
@@ -211,9 +214,9 @@ TEST(Lvb, CulledLeavesAreNeverShadowedByOtherLeaves) {
 
 TEST(Lvb, ConservativeAtLargeOffsetsAndForThinBoxes) {
   std::mt19937_64 rng(99);
-  std::size_t culled = 0;
   for (double offset : {1e4, 1e5, 1e6}) {
     SCOPED_TRACE(offset);
+    std::size_t culled = 0;
     auto tris = random_scene(rng, 80, offset, 0.2f);
     // Very thin boxes: triangles flattened onto axis planes.
     for (std::size_t i = 0; i < tris.size(); i += 3) tris[i].b.z = tris[i].c.z = tris[i].a.z;
@@ -225,8 +228,8 @@ TEST(Lvb, ConservativeAtLargeOffsetsAndForThinBoxes) {
       ASSERT_EQ(ref.table, hier.table);
       expect_conservative(tree, lights, b, rng, &culled);
     }
+    EXPECT_GT(culled, 0u);
   }
-  EXPECT_GT(culled, 0u);
 }
 
 TEST(Lvb, SixtyFourAndMoreLightsPackAcrossWords) {

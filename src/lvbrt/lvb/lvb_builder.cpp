@@ -88,7 +88,7 @@ double lvb_margin(const KdTree& tree) {
   const Aabbf& b = tree.bounds();
   if (!b.empty())
     for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, double(std::abs(b.lo[k])), double(std::abs(b.hi[k]))});
-  return std::max(double(tree.confirm_tolerance()), 1e-6 * max_abs);
+  return double(tree.confirm_tolerance()) + kLvbRayStartSlack * max_abs;
 }
 
 LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const LvbOptions& options) {

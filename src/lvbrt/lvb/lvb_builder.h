@@ -45,8 +45,16 @@ struct LvbResult {
 /// thread count, and both methods give identical tables.
 LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const LvbOptions& options);
 
-/// The widening used for a tree: the larger of the tree's hit-confirmation tolerance and
-/// 1e-6 of its largest coordinate, so that rounding never produces a wrong cull.
+/// How far outside the leaf's box a shadow ray's segment may stray, relative to the tree's
+/// largest coordinate, and still be covered by the bits. lvbrt's renderer moves the origin by
+/// epsilon <= 2^-16 of it off the surface (the segment then lies within epsilon of the one
+/// from the hit point; starting at tmin only shortens it), checked by a static_assert there;
+/// this allows twice that, for the rounding of the origin and direction.
+inline constexpr double kLvbRayStartSlack = 1.0 / 32768.0;
+
+/// The widening used for a tree: the tree's hit-confirmation tolerance (a hit point can lie
+/// that far outside its leaf's cell) plus kLvbRayStartSlack times its largest coordinate, so
+/// that neither rounding nor the shadow ray's offset start produces a wrong cull.
 double lvb_margin(const KdTree& tree);
 
 }  // namespace lvbrt

@@ -1,8 +1,14 @@
 #include "lvbrt/render/lvb_shadow_policy.h"
 
 #include "lvbrt/base/error.h"
+#include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/render/optics.h"
 
 namespace lvbrt {
+
+// A shadow ray's origin lies epsilon off its hit point (whitted.h), epsilon <= kRayEpsilon x
+// the largest coordinate; the bits must cover that, with room for rounding.
+static_assert(2 * double(kRayEpsilon) <= kLvbRayStartSlack);
 
 LvbMode parse_lvb_mode(const std::string& name) {
   if (name == "off") return LvbMode::kOff;
