@@ -17,7 +17,7 @@ lvbrt_add_module(scene
   DEPENDS geometry)
 
 lvbrt_add_module(io
-  SOURCES io/aff_lexer.cpp io/aff_reader.cpp io/ply_reader.cpp io/obj_reader.cpp
+  SOURCES io/aff_lexer.cpp io/aff_cursor.cpp io/aff_keyframes.cpp io/aff_reader.cpp io/ply_reader.cpp io/obj_reader.cpp
           io/image_reader.cpp io/scene_loader.cpp io/file_bytes.cpp
   DEPENDS scene
   LIBS PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)

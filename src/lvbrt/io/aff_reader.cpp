@@ -1,6 +1,5 @@
 #include "lvbrt/io/aff_reader.h"
 
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -8,6 +7,8 @@
 
 #include "lvbrt/base/error.h"
 #include "lvbrt/base/stopwatch.h"
+#include "lvbrt/io/aff_cursor.h"
+#include "lvbrt/io/aff_keyframes.h"
 #include "lvbrt/io/aff_lexer.h"
 #include "lvbrt/io/file_bytes.h"
 #include "lvbrt/io/image_reader.h"
@@ -20,105 +21,6 @@ namespace fs = std::filesystem;
 
 // Normals further than this from unit length are reported (then normalized).
 constexpr double kUnitTolerance = 1e-2;
-
-bool looks_numeric(std::string_view s) {
-  const char c = s.empty() ? ' ' : s.front();
-  return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
-}
-
-// Reads tokens of one file; every error carries the file and the line of the token at hand.
-class Cursor {
- public:
-  explicit Cursor(const AffTokens& file) : file_(file) {}
-
-  bool done() const { return pos_ >= file_.tokens.size(); }
-  const AffToken& peek() const { return file_.tokens[pos_]; }
-  const std::string& path() const { return file_.path; }
-  int line() const {
-    if (file_.tokens.empty()) return 1;
-    return static_cast<int>(file_.tokens[pos_ < file_.tokens.size() ? pos_ : pos_ - 1].line);
-  }
-  FileLoc loc() const { return FileLoc{file_.path, line()}; }
-  FileLoc loc_of(const AffToken& t) const { return FileLoc{file_.path, static_cast<int>(t.line)}; }
-  std::size_t remaining() const { return file_.tokens.size() - pos_; }
-
-  [[noreturn]] void fail(const std::string& message) const { throw InputError(loc(), message); }
-  [[noreturn]] void fail_at(const AffToken& t, const std::string& message) const {
-    throw InputError(loc_of(t), message);
-  }
-
-  // `context` names the command being read, for end-of-file and syntax errors.
-  const AffToken& next(std::string_view context) {
-    if (done()) fail("unexpected end of file in '" + std::string(context) + "'");
-    return file_.tokens[pos_++];
-  }
-
-  double number(std::string_view context, std::string_view what) {
-    const AffToken& t = next(context);
-    std::string_view s = t.text;
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    double value = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-    if (ptr != s.data() + s.size() || s.empty() || (ec != std::errc() && ec != std::errc::result_out_of_range))
-      fail_at(t, "'" + std::string(context) + "': expected a number (" + std::string(what) +
-                     "), found '" + std::string(t.text) + "'");
-    if (ec == std::errc::result_out_of_range)
-      fail_at(t, "'" + std::string(context) + "': number out of range '" + std::string(t.text) + "'");
-    if (!std::isfinite(value))
-      fail_at(t, "'" + std::string(context) + "': non-finite number '" + std::string(t.text) + "'");
-    return value;
-  }
-
-  long integer(std::string_view context, std::string_view what) {
-    const AffToken& t = next(context);
-    std::string_view s = t.text;
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    long value = 0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-    if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
-      fail_at(t, "'" + std::string(context) + "': expected an integer (" + std::string(what) +
-                     "), found '" + std::string(t.text) + "'");
-    return value;
-  }
-
-  // A non-negative count that cannot exceed the tokens left (each item takes `per_item`).
-  std::size_t count(std::string_view context, std::string_view what, std::size_t per_item) {
-    const AffToken& t = peek_or_fail(context);
-    const long value = integer(context, what);
-    if (value < 0)
-      fail_at(t, "'" + std::string(context) + "': negative " + std::string(what) + " " +
-                     std::to_string(value));
-    if (static_cast<unsigned long>(value) > remaining() / per_item)
-      fail("unexpected end of file in '" + std::string(context) + "' (" + std::string(what) +
-           " " + std::to_string(value) + " exceeds the data that follows)");
-    return static_cast<std::size_t>(value);
-  }
-
-  Vec3d vec3(std::string_view context, std::string_view what) {
-    const double x = number(context, what);
-    const double y = number(context, what);
-    const double z = number(context, what);
-    return {x, y, z};
-  }
-
-  void keyword(std::string_view context, std::string_view expected) {
-    const AffToken& t = next(context);
-    if (t.text != expected)
-      fail_at(t, "'" + std::string(context) + "': expected '" + std::string(expected) +
-                     "', found '" + std::string(t.text) + "'");
-  }
-
-  bool next_is_number() const { return !done() && looks_numeric(peek().text); }
-
- private:
-  const AffToken& peek_or_fail(std::string_view context) const {
-    if (done()) fail("unexpected end of file in '" + std::string(context) + "'");
-    return peek();
-  }
-
-  const AffTokens& file_;
-  std::size_t pos_ = 0;
-};
 
 Rgb rgb_of(const Vec3d& v) {
   return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
@@ -160,7 +62,7 @@ class AffReader {
                  "non-ASCII bytes in comments");
     include_stack_.push_back(canonical_key(file.path));
     const std::size_t depth_at_entry = blocks_.size();
-    Cursor cur(file);
+    AffCursor cur(file);
     while (!cur.done()) command(cur, depth_at_entry);
     if (blocks_.size() != depth_at_entry) {
       const std::size_t open = blocks_.size() - depth_at_entry;
@@ -172,7 +74,7 @@ class AffReader {
     include_stack_.pop_back();
   }
 
-  void command(Cursor& cur, std::size_t depth_at_entry) {
+  void command(AffCursor& cur, std::size_t depth_at_entry) {
     const AffToken& t = cur.next("command");
     const std::string_view c = t.text;
     const FileLoc loc = cur.loc_of(t);
@@ -212,7 +114,7 @@ class AffReader {
     cur.fail_at(t, "unknown command '" + std::string(c) + "'");
   }
 
-  void view(Cursor& cur, const FileLoc& loc) {
+  void view(AffCursor& cur, const FileLoc& loc) {
     if (view_loc_.line != 0)
       throw InputError(loc, "second 'v' command (the first is at " + view_loc_.str() + ")");
     view_loc_ = loc;
@@ -243,7 +145,7 @@ class AffReader {
     scene_.has_view = true;
   }
 
-  void light(Cursor& cur, const FileLoc& loc, std::string_view cmd, std::string name) {
+  void light(AffCursor& cur, const FileLoc& loc, std::string_view cmd, std::string name) {
     SceneDescription::LightSource src;
     src.loc = loc;
     src.light.name = std::move(name);
@@ -273,7 +175,7 @@ class AffReader {
     material_ = static_cast<std::uint32_t>(scene_.materials.size() - 1);
   }
 
-  void nff_material(Cursor& cur, const FileLoc& loc) {
+  void nff_material(AffCursor& cur, const FileLoc& loc) {
     const Vec3d rgb = cur.vec3("f", "colour");
     const double kd = cur.number("f", "Kd");
     const double ks = cur.number("f", "Ks");
@@ -283,7 +185,7 @@ class AffReader {
     set_material(Material::from_nff(rgb_of(rgb), float(kd), float(ks), float(shine), float(t), float(ior)), loc);
   }
 
-  void aff_material(Cursor& cur, const FileLoc& loc) {
+  void aff_material(AffCursor& cur, const FileLoc& loc) {
     Material m;
     m.ambient = rgb_of(cur.vec3("fm", "ambient colour"));
     m.diffuse = rgb_of(cur.vec3("fm", "diffuse colour"));
@@ -346,7 +248,7 @@ class AffReader {
       if (mesh.normals[k] == Vec3d{0, 0, 0}) return void(tri.n = {kNoIndex, kNoIndex, kNoIndex});
   }
 
-  void sphere(Cursor& cur, const FileLoc& loc) {
+  void sphere(AffCursor& cur, const FileLoc& loc) {
     const Vec3d c = cur.vec3("s", "centre");
     const double r = cur.number("s", "radius");
     if (r == 0) throw InputError(loc, "'s': radius is zero");
@@ -355,7 +257,7 @@ class AffReader {
     scene_.stats.triangles_in_files += m.triangles.size();
   }
 
-  void cone(Cursor& cur, const FileLoc& loc) {
+  void cone(AffCursor& cur, const FileLoc& loc) {
     const Vec3d base = cur.vec3("c", "base centre");
     double br = cur.number("c", "base radius");
     const Vec3d apex = cur.vec3("c", "apex centre");
@@ -373,7 +275,7 @@ class AffReader {
     scene_.stats.triangles_in_files += m.triangles.size();
   }
 
-  void polygon(Cursor& cur, const FileLoc& loc, bool with_normals) {
+  void polygon(AffCursor& cur, const FileLoc& loc, bool with_normals) {
     const std::string_view cmd = with_normals ? "pp" : "p";
     const std::size_t n = cur.count(cmd, "vertex count", with_normals ? 6 : 3);
     if (n < 3)
@@ -400,7 +302,7 @@ class AffReader {
     }
   }
 
-  void textured_triangle(Cursor& cur, const FileLoc& loc, bool with_normals) {
+  void textured_triangle(AffCursor& cur, const FileLoc& loc, bool with_normals) {
     const std::string_view cmd = with_normals ? "ttp" : "tt";
     const std::string name(cur.next(cmd).text);
     const std::uint32_t texture = texture_index(name, loc);
@@ -431,7 +333,7 @@ class AffReader {
     add_triangle(m, tri, scene_.stats, diag_);
   }
 
-  void animated_triangle(Cursor& cur, const FileLoc& loc) {
+  void animated_triangle(AffCursor& cur, const FileLoc& loc) {
     const std::size_t n = cur.count("tpa", "key count", 19);
     if (n < 1) throw InputError(loc, "'tpa': needs at least 1 key, got 0");
     AnimatedTriangle tri;
@@ -455,7 +357,7 @@ class AffReader {
     scene_.animated_triangles.push_back(std::move(tri));
   }
 
-  void mesh(Cursor& cur, const FileLoc& loc) {
+  void mesh(AffCursor& cur, const FileLoc& loc) {
     MeshSource& m = new_mesh(loc);
     cur.keyword("m", "vertices");
     const std::size_t nv = cur.count("m", "vertex count", 3);
@@ -533,7 +435,7 @@ class AffReader {
     return index;
   }
 
-  void include(Cursor& cur, const FileLoc& loc) {
+  void include(AffCursor& cur, const FileLoc& loc) {
     const long level = cur.integer("i", "detail level");
     const std::string name(cur.next("i").text);
     if (level > detail_) return;
@@ -569,7 +471,7 @@ class AffReader {
     parse_file(*it->second);
   }
 
-  void open_block(Cursor& cur, std::string_view cmd, Block::Kind kind, const FileLoc& loc) {
+  void open_block(AffCursor& cur, std::string_view cmd, Block::Kind kind, const FileLoc& loc) {
     const AffToken& t = cur.next(cmd);
     if (t.text != "{")
       cur.fail_at(t, "'" + std::string(cmd) + "': expected '{', found '" + std::string(t.text) + "'");
@@ -583,7 +485,7 @@ class AffReader {
     mergeable_mesh_ = kNoIndex;
   }
 
-  void static_transform(Cursor& cur, const FileLoc& loc) {
+  void static_transform(AffCursor& cur, const FileLoc& loc) {
     const Vec3d s = cur.vec3("xs", "scale");
     const Vec3d axis = cur.vec3("xs", "rotation axis");
     const double deg = cur.number("xs", "rotation angle");
@@ -597,7 +499,7 @@ class AffReader {
     push_node(std::move(node));
   }
 
-  void animated_transform(Cursor& cur, const FileLoc& loc) {
+  void animated_transform(AffCursor& cur, const FileLoc& loc) {
     TransformNode node;
     node.loc = loc;
     node.animation_name = std::string(cur.next("x").text);
@@ -606,81 +508,10 @@ class AffReader {
     push_node(std::move(node));
   }
 
-  template <class Key, class ReadValue>
-  std::vector<Key> read_keys(Cursor& cur, const std::string& context, std::string_view channel,
-                             std::size_t min_keys, std::size_t per_key, ReadValue read_value) {
-    const FileLoc loc = cur.loc();
-    const std::size_t n = cur.count(context, std::string(channel) + " key count", per_key);
-    if (n < min_keys)
-      throw InputError(loc, "'" + context + "': '" + std::string(channel) + "' needs at least " +
-                                std::to_string(min_keys) + " keys, got " + std::to_string(n));
-    std::vector<Key> keys(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      const FileLoc key_loc = cur.loc();
-      keys[k].time = cur.number(context, "key time");
-      read_value(keys[k]);
-      if (k > 0 && !(keys[k].time > keys[k - 1].time))
-        diag_.warn("key-times-not-increasing", key_loc, "repeated or decreasing key times");
-    }
-    return keys;
-  }
-
-  void keys(Cursor& cur, const FileLoc& loc) {
-    Animation anim;
-    anim.name = std::string(cur.next("k").text);
-    anim.loc = loc;
-    const std::string ctx = "k " + anim.name;
+  void keys(AffCursor& cur, const FileLoc& loc) {
+    const std::string name(cur.next("k").text);
     open_block(cur, "k", Block::kKeys, loc);
-    const auto tcb = [&](Tcb& t) {
-      t.tension = cur.number(ctx, "tension");
-      t.continuity = cur.number(ctx, "continuity");
-      t.bias = cur.number(ctx, "bias");
-    };
-    bool seen_visibility = false;
-    while (true) {
-      const AffToken& t = cur.next(ctx);
-      const std::string_view type = t.text;
-      const auto once = [&](bool seen) {
-        if (seen) cur.fail_at(t, "'" + ctx + "': '" + std::string(type) + "' given twice");
-      };
-      if (type == "}") break;
-      if (type == "transl" || type == "scale") {
-        const bool is_transl = type == "transl";
-        once(is_transl ? anim.translation.has_value() : anim.scale.has_value());
-        auto keys = read_keys<PositionKey>(cur, ctx, type, 4, 7, [&](PositionKey& k) {
-          k.value = cur.vec3(ctx, type == "transl" ? "translation" : "scale");
-          tcb(k.tcb);
-        });
-        (is_transl ? anim.translation : anim.scale).emplace(std::move(keys));
-      } else if (type == "rot") {
-        once(anim.rotation.has_value());
-        auto keys = read_keys<RotationKey>(cur, ctx, type, 4, 8, [&](RotationKey& k) {
-          const FileLoc key_loc = cur.loc();
-          k.axis = cur.vec3(ctx, "rotation axis");
-          k.angle_deg = cur.number(ctx, "rotation angle");
-          tcb(k.tcb);
-          const double len = length(k.axis);
-          if (len == 0 && k.angle_deg != 0)
-            throw InputError(key_loc, "'" + ctx + "': zero rotation axis with a non-zero angle");
-          if (len != 0 && std::abs(len - 1) > 1e-6)
-            diag_.warn("non-unit-axis", key_loc, "rotation axes not of unit length: normalized");
-        });
-        anim.rotation.emplace(std::move(keys));
-      } else if (type == "visibility") {
-        once(seen_visibility);
-        seen_visibility = true;
-        anim.visibility = read_keys<VisibilityKey>(cur, ctx, type, 1, 2, [&](VisibilityKey& k) {
-          const AffToken& f = cur.peek();
-          const long flag = cur.integer(ctx, "visibility flag");
-          if (flag != 0 && flag != 1)
-            cur.fail_at(f, "'" + ctx + "': visibility flag must be 0 or 1, found " + std::to_string(flag));
-          k.visible = flag == 1;
-        });
-      } else {
-        cur.fail_at(t, "'" + ctx + "': unknown key type '" + std::string(type) +
-                           "' (expected transl, rot, scale or visibility)");
-      }
-    }
+    Animation anim = read_keyframe_channels(cur, name, loc, diag_);
     blocks_.pop_back();
     if (auto it = animation_index_.find(anim.name); it != animation_index_.end()) {
       diag_.warn("k-redefined", loc, "keyframes for '" + anim.name + "' defined again: the last definition wins");
@@ -691,7 +522,7 @@ class AffReader {
     }
   }
 
-  void frame_range(Cursor& cur) {
+  void frame_range(AffCursor& cur) {
     const FileLoc loc = cur.loc();
     FrameRange r;
     r.start = cur.number("a", "start time");
