@@ -27,7 +27,10 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       extra_latency_(config.extra_latency),
       refresh_on_(config.refresh),
       slots_(config.sched_queue),
-      banks_(config.timing.nbk) {
+      banks_(config.timing.nbk),
+      bank_ready_(config.timing.nbk, kNever),
+      bank_step_(config.timing.nbk, kStepActivate),
+      queued_for_bank_(config.timing.nbk, 0) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   arrivals_.reserve(capacity_);
   queue_.reserve(capacity_);
@@ -61,6 +64,7 @@ void DramChannel::accept_arrivals(Cycle c) {
     const Request& r = slots_[static_cast<std::size_t>(arrivals_[i])];
     queue_.push_back(arrivals_[i]);
     view_.push_back({r.bank, r.row});
+    ++queued_for_bank_[r.bank];
   }
   arrivals_.erase(arrivals_.begin(), arrivals_.begin() + static_cast<std::ptrdiff_t>(n));
   assign_idle_banks();
@@ -68,14 +72,15 @@ void DramChannel::accept_arrivals(Cycle c) {
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
 // unblock another bank by starting the head). The row outcome is fixed here: the bank's
-// row buffer cannot change before this request's own commands.
+// row buffer cannot change before this request's own commands. A scheduler only hands a bank
+// its own requests, so banks with none queued are not asked.
 void DramChannel::assign_idle_banks() {
   bool changed = true;
   while (changed && !queue_.empty()) {
     changed = false;
     for (std::uint32_t b = 0; b < banks_.size(); ++b) {
       Bank& bank = banks_[b];
-      if (bank.current >= 0) continue;
+      if (bank.current >= 0 || queued_for_bank_[b] == 0) continue;
       const int k = scheduler_.pick(view_, b, bank.open_row);
       if (k < 0) continue;
       const int s = queue_[static_cast<std::size_t>(k)];
@@ -83,6 +88,9 @@ void DramChannel::assign_idle_banks() {
       view_.erase(view_.begin() + k);
       bank.current = s;
       const Request& r = slots_[static_cast<std::size_t>(s)];
+      assert(r.bank == b && "a scheduler hands a bank only its own requests");
+      --queued_for_bank_[b];
+      update_bank(b);
       ++*(r.write ? stats_.writes : stats_.reads);
       if (bank.open_row == r.row)
         ++*stats_.row_hits;
@@ -96,14 +104,40 @@ void DramChannel::assign_idle_banks() {
   }
 }
 
-Cycle DramChannel::earliest(std::uint32_t b) const {
+void DramChannel::update_bank(std::uint32_t b) {
   const Bank& bank = banks_[b];
+  if (bank.current < 0) {
+    bank_ready_[b] = kNever;
+    return;
+  }
   const Request& r = slots_[static_cast<std::size_t>(bank.current)];
-  if (bank.open_row == r.row) return r.write ? std::max(bank.wr_ok, wr_ok_) : std::max(bank.rd_ok, rd_ok_);
-  if (bank.open_row != kNoRow) return bank.pre_ok;
-  Cycle e = std::max(bank.act_ok, act_ok_);
-  if (t_.tFAW && acts_ >= 4) e = std::max(e, faw_[faw_pos_] + t_.tFAW);  // faw_pos_: oldest of the last four
-  return e;
+  if (bank.open_row == r.row) {
+    bank_step_[b] = r.write ? kStepWrite : kStepRead;
+    bank_ready_[b] = r.write ? bank.wr_ok : bank.rd_ok;
+  } else if (bank.open_row != kNoRow) {
+    bank_step_[b] = kStepPrecharge;
+    bank_ready_[b] = bank.pre_ok;
+  } else {
+    bank_step_[b] = kStepActivate;
+    bank_ready_[b] = bank.act_ok;
+  }
+}
+
+void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
+  limit[kStepRead] = rd_ok_;
+  limit[kStepWrite] = wr_ok_;
+  limit[kStepPrecharge] = 0;
+  limit[kStepActivate] = act_ok_;
+  if (t_.tFAW && acts_ >= 4)  // faw_pos_: oldest of the last four ACTs
+    limit[kStepActivate] = std::max(limit[kStepActivate], faw_[faw_pos_] + t_.tFAW);
+}
+
+Cycle DramChannel::next_command() const {
+  Cycle limit[kSteps];
+  channel_limits(limit);
+  Cycle n = kNever;
+  for (std::size_t b = 0; b < banks_.size(); ++b) n = std::min(n, std::max(bank_ready_[b], limit[bank_step_[b]]));
+  return n;
 }
 
 void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
@@ -124,6 +158,7 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
     bank.act_ok = std::max(bank.act_ok, c + t_.tRP);
     ++*stats_.precharges;
   }
+  update_bank(b);
   log(c, cmd, b, row, bank.current >= 0 ? slots_[static_cast<std::size_t>(bank.current)].id : 0);
 }
 
@@ -144,7 +179,7 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;
   log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
-  if (--r.atoms_left != 0) return;
+  if (--r.atoms_left != 0) return;  // the bank's next step (the next column) is unchanged
   const Cycle done = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
   // Reads and writes complete at different offsets: keep the small list sorted by cycle.
   Return ret{done, r.id, r.arrival, r.client};
@@ -153,6 +188,7 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   returns_.insert(pos, ret);
   free_.push_back(bank.current);
   bank.current = -1;
+  update_bank(b);
   --held_;
 }
 
@@ -173,6 +209,7 @@ bool DramChannel::refresh_step(Cycle c) {
   for (const Bank& bank : banks_) ready = std::max(ready, bank.act_ok);
   if (c < ready) return true;
   for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
+  for (std::uint32_t b = 0; b < banks_.size(); ++b) update_bank(b);
   ++*stats_.refreshes;
   log(c, DramCommand::kRefresh, 0, 0, 0);
   cmd_ok_ = c + 1;
@@ -187,14 +224,16 @@ bool DramChannel::issue(Cycle c) {
     return false;
   }
   const auto nbk = static_cast<std::uint32_t>(banks_.size());
+  Cycle limit[kSteps];
+  channel_limits(limit);
   // Column commands first, then row commands; banks scanned round-robin from prio_.
   int row_bank = -1;
   for (std::uint32_t k = 0; k < nbk; ++k) {
     const std::uint32_t b = prio_ + k < nbk ? prio_ + k : prio_ + k - nbk;
-    const Bank& bank = banks_[b];
-    if (bank.current < 0 || earliest(b) > c) continue;
-    if (bank.open_row == slots_[static_cast<std::size_t>(bank.current)].row) {
-      const bool freed = slots_[static_cast<std::size_t>(bank.current)].atoms_left == 1;
+    const std::uint8_t step = bank_step_[b];
+    if (std::max(bank_ready_[b], limit[step]) > c) continue;  // idle banks are kNever
+    if (step == kStepRead || step == kStepWrite) {
+      const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
       column(c, b);
       cmd_ok_ = c + 1;
       prio_ = (b + 1) % nbk;
@@ -225,9 +264,7 @@ void DramChannel::update_next(Cycle c) {
     n = std::min(n, std::max(refresh_due_, cmd_ok_));
   }
   if (!(refresh_on_ && c >= refresh_due_)) {
-    Cycle cmd = kNever;
-    for (std::uint32_t b = 0; b < banks_.size(); ++b)
-      if (banks_[b].current >= 0) cmd = std::min(cmd, earliest(b));
+    const Cycle cmd = next_command();
     if (cmd != kNever) n = std::min(n, std::max(cmd, cmd_ok_));
   }
   next_ = std::max(n, c + 1);

@@ -76,6 +76,8 @@ class DramChannel {
     int current = -1;  // index into slots_, -1 when idle
     Cycle act_ok = 0, rd_ok = 0, wr_ok = 0, pre_ok = 0;
   };
+  // The command a bank's current request needs next; indexes the channel-level constraints.
+  enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
   struct Return {
     Cycle done;
     std::uint64_t id;
@@ -88,7 +90,9 @@ class DramChannel {
   bool issue(Cycle c);  // at most one command; true when a slot was freed
   void column(Cycle c, std::uint32_t b);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
-  Cycle earliest(std::uint32_t b) const;  // earliest cycle for bank b's next command
+  void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
+  void channel_limits(Cycle (&limit)[kSteps]) const;  // channel-level earliest cycle per step
+  Cycle next_command() const;  // earliest cycle any bank's next command is legal, kNever if none
   bool refresh_step(Cycle c);
   void update_next(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
@@ -106,6 +110,12 @@ class DramChannel {
   std::vector<int> queue_;            // visible, unassigned slots, oldest first
   std::vector<QueuedRequest> view_;   // queue_ as the scheduler sees it
   std::vector<Bank> banks_;
+  // Per bank, kept in step with banks_ so the per-tick scans read two small arrays: the
+  // bank-level earliest cycle of the current request's next command (kNever when idle), that
+  // command's step, and how many visible unassigned requests target the bank.
+  std::vector<Cycle> bank_ready_;
+  std::vector<std::uint8_t> bank_step_;
+  std::vector<std::uint32_t> queued_for_bank_;
   std::vector<Return> returns_;       // reads and writes; completion cycles kept sorted
   std::uint32_t held_ = 0;
   std::uint32_t prio_ = 0;            // round-robin start for command selection
