@@ -22,7 +22,7 @@ TEST(MemorySystem, ColdMissLatencyIsTheSumOfItsParts) {
     cfg.dram_mhz = dram_mhz;
     const std::vector<TraceEntry> trace{{0, 0, 0x40000}};
     MemorySystem system(cfg);
-    TraceReplay replay(system, trace);
+    TraceReplay replay(system, trace, ReplayOptions{0, true});
     system.engine().run([&] { return replay.done(); });
     const ClockDomain core = system.core_clock(), dram = system.dram_clock();
     const L2Config& l2 = cfg.units[0].l2;
@@ -55,7 +55,7 @@ TEST(MemorySystem, EveryRequestAnsweredOnceAndEverythingDrains) {
     const MemoryConfig cfg;
     const auto trace = synthetic(kind, 30000);
     MemorySystem system(cfg);
-    TraceReplay replay(system, trace);
+    TraceReplay replay(system, trace, ReplayOptions{0, true});
     system.engine().run([&] { return replay.done(); });
     for (std::size_t i = 0; i < trace.size(); ++i) ASSERT_EQ(replay.answer_counts()[i], 1) << "entry " << i;
     EXPECT_TRUE(system.quiescent()) << system.engine().dump();
@@ -101,7 +101,7 @@ TEST(MemorySystem, TraceGapsAreSkippedAndDoNotTripTheWatchdog) {
   cfg.watchdog_cycles = 1000;
   const std::vector<TraceEntry> trace{{0, 0, 0x100}, {5'000'000, 0, 0x200}, {5'000'001, 30, 0x100}};
   MemorySystem system(cfg);
-  TraceReplay replay(system, trace);
+  TraceReplay replay(system, trace, ReplayOptions{0, true});
   system.engine().run([&] { return replay.done(); });
   EXPECT_GE(replay.answer_cycles()[1], 5'000'000u);
   EXPECT_LT(system.engine().steps(), 1000u);

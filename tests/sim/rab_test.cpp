@@ -163,7 +163,7 @@ TEST(L2Mshr, TwoL1sMissingOneLineShareOneDramRead) {
   MemoryConfig cfg;
   const std::vector<TraceEntry> trace{{0, 0, 0x12340}, {0, 1, 0x12348}, {5, 2, 0x12350}};
   MemorySystem system(cfg);
-  TraceReplay replay(system, trace);
+  TraceReplay replay(system, trace, ReplayOptions{0, true});
   system.engine().run([&] { return replay.done(); });
   const StatsRegistry& s = system.stats();
   EXPECT_EQ(s.value("l1.trv.misses"), 3u) << "three different L1s";

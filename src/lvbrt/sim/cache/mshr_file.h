@@ -12,15 +12,17 @@ namespace lvbrt::sim {
 class MshrFile {
  public:
   MshrFile(std::uint32_t entries, std::uint32_t waiters_per_entry)
-      : per_(waiters_per_entry), lines_(entries, 0), valid_(entries, false), head_(entries, 0), count_(entries, 0),
+      : per_(waiters_per_entry), lines_(entries, kFree), head_(entries, 0), count_(entries, 0),
         waiters_(std::size_t{entries} * waiters_per_entry, 0) {
     for (std::uint32_t i = entries; i-- > 0;) free_.push_back(static_cast<int>(i));
   }
 
-  /// Entry holding `line`, or -1.
+  /// Entry holding `line`, or -1. Free entries hold kFree, so the scan is one compare per
+  /// entry over one array (lines are byte addresses / line size, never kFree).
   int find(std::uint64_t line) const {
-    for (std::size_t e = 0; e < lines_.size(); ++e)
-      if (valid_[e] && lines_[e] == line) return static_cast<int>(e);
+    const std::uint64_t* lines = lines_.data();
+    for (std::size_t e = 0, n = lines_.size(); e < n; ++e)
+      if (lines[e] == line) return static_cast<int>(e);
     return -1;
   }
   /// A fresh entry for `line`, or -1 when all are in use.
@@ -29,7 +31,8 @@ class MshrFile {
     const int e = free_.back();
     free_.pop_back();
     const auto i = static_cast<std::size_t>(e);
-    lines_[i] = line, valid_[i] = true, head_[i] = 0, count_[i] = 0;
+    assert(line != kFree);
+    lines_[i] = line, head_[i] = 0, count_[i] = 0;
     return e;
   }
   /// Parks a waiter; false when the entry already holds waiters_per_entry.
@@ -51,8 +54,8 @@ class MshrFile {
   }
   std::uint64_t line(int e) const { return lines_[static_cast<std::size_t>(e)]; }
   void release(int e) {
-    assert(valid_[static_cast<std::size_t>(e)]);
-    valid_[static_cast<std::size_t>(e)] = false;
+    assert(lines_[static_cast<std::size_t>(e)] != kFree);
+    lines_[static_cast<std::size_t>(e)] = kFree;
     free_.push_back(e);
   }
 
@@ -62,9 +65,9 @@ class MshrFile {
   std::uint32_t waiters_per_entry() const { return per_; }
 
  private:
+  static constexpr std::uint64_t kFree = ~std::uint64_t{0};
   std::uint32_t per_;
-  std::vector<std::uint64_t> lines_;
-  std::vector<bool> valid_;
+  std::vector<std::uint64_t> lines_;  // kFree when the entry is not in use
   std::vector<std::uint32_t> head_, count_;
   std::vector<std::uint32_t> waiters_;
   std::vector<int> free_;

@@ -3,6 +3,7 @@
 // clock and says when it next has work, so the engine can jump over idle stretches.
 
 #include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <utility>
@@ -36,6 +37,12 @@ class Component {
   virtual bool busy() const = 0;
   /// One or more lines describing the state, for the watchdog's dump.
   virtual void dump(std::ostream& os) const = 0;
+  /// Called when an entry is pushed to a queue that names this component as consumer with a
+  /// port (TimedQueue::set_consumer(c, port)), besides the usual wake: a component serving
+  /// many queues (the trace front end) can then visit only the ones with work.
+  virtual void on_input(std::uint32_t port, Cycle ready) {
+    (void)port, (void)ready;
+  }
 
   const std::string& name() const { return name_; }
   const ClockDomain& clock() const { return clock_; }

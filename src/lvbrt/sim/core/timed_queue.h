@@ -22,8 +22,10 @@ class TimedQueue {
     assert(capacity >= 1 && delay >= 1);
   }
 
-  /// The component that pops this queue; it is woken when an entry becomes visible.
-  void set_consumer(Component* c) { consumer_ = c; }
+  /// The component that pops this queue; it is woken when an entry becomes visible, and with
+  /// a port also told which queue (Component::on_input).
+  void set_consumer(Component* c, std::uint32_t port = kNoPort) { consumer_ = c, port_ = port; }
+  static constexpr std::uint32_t kNoPort = 0xffffffffu;
 
   std::size_t capacity() const { return slots_.size(); }
   std::size_t size() const { return size_; }
@@ -43,7 +45,10 @@ class TimedQueue {
     s.value = value;
     ++size_;
     back_ready_ = ready;
-    if (consumer_) consumer_->wake(ready);
+    if (consumer_) {
+      consumer_->wake(ready);
+      if (port_ != kNoPort) consumer_->on_input(port_, ready);
+    }
   }
 
   /// True when the head entry is visible at cycle now.
@@ -73,6 +78,7 @@ class TimedQueue {
   Cycle back_ready_ = 0;
   Cycle delay_;
   Component* consumer_ = nullptr;
+  std::uint32_t port_ = kNoPort;
 };
 
 }  // namespace lvbrt::sim

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/sim/core/engine.h"
@@ -13,10 +15,14 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       system_(system),
       trace_(trace),
       options_(options),
-      req_(system.units()),
-      answers_(trace.size(), 0),
-      issue_cycle_(trace.size(), 0),
-      answer_cycle_(trace.size(), kNever),
+      l1_(system.units()),
+      responses_(system.units()),
+      hit_latency_(system.units()),
+      cursor_(system.units(), 0),
+      end_(system.units(), 0),
+      outstanding_(system.units(), 0),
+      blocked_(system.units(), 0),
+      due_(system.units(), kNever),
       issued_(system.stats().counter("requests.issued", "trace entries accepted by an L1")),
       answered_count_(system.stats().counter("requests.answered", "trace entries answered")),
       hits_(system.stats().counter("requests.hits", "entries that hit in L1 at their first lookup")),
@@ -24,79 +30,140 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       merged_(system.stats().counter("requests.merged_misses", "entries that joined a RAB row")),
       stalls_(system.stats().counter("requests.stalls", "refused lookups (retried later)")),
       latency_(system.stats().histogram("requests.latency", "core cycles from issue to answer")) {
-  for (std::size_t u = 0; u < req_.size(); ++u) {
-    req_[u].l1 = &system.l1(u);
-    req_[u].l1->responses().set_consumer(this);
+  const std::size_t units = system.units();
+  for (std::size_t u = 0; u < units; ++u) {
+    l1_[u] = &system.l1(u);
+    responses_[u] = &l1_[u]->responses();
+    responses_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
+    hit_latency_[u] = l1_[u]->config().geometry.hit_latency;
   }
-  for (std::size_t i = 0; i < trace.size(); ++i) req_.at(trace[i].requester).entries.push_back(static_cast<std::uint32_t>(i));
-  if (options_.record_outcomes) outcomes_.assign(trace.size(), AccessResult::kStall);
+  // Group the entries by requester (a counting sort that keeps file order in each group).
+  std::vector<std::uint32_t> count(units, 0);
+  for (const TraceEntry& e : trace) {
+    if (e.requester >= units) throw std::out_of_range("trace requester " + std::to_string(e.requester) + " out of range");
+    ++count[e.requester];
+  }
+  std::uint32_t offset = 0;
+  for (std::size_t u = 0; u < units; ++u) cursor_[u] = end_[u] = offset, offset += count[u];
+  pending_.resize(trace.size());
+  if (options_.record_entries) {
+    trace_index_.resize(trace.size());
+    answers_.assign(trace.size(), 0);
+    answer_cycle_.assign(trace.size(), kNever);
+    outcomes_.assign(trace.size(), AccessResult::kStall);
+  }
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const std::uint32_t pos = end_[trace[i].requester]++;
+    pending_[pos] = {trace[i].cycle, trace[i].addr};
+    if (options_.record_entries) trace_index_[pos] = static_cast<std::uint32_t>(i);
+  }
+  // Before the first tick a requester may issue at its first entry's own cycle.
+  for (std::size_t u = 0; u < units; ++u) {
+    if (cursor_[u] != end_[u]) due_[u] = pending_[cursor_[u]].not_before;
+    next_ = std::min(next_, due_[u]);
+  }
   system.engine().add(*this);
 }
 
-void TraceReplay::answer(std::uint32_t entry, Cycle now) {
-  ++answers_[entry];
-  answer_cycle_[entry] = now;
-  latency_.add(now - issue_cycle_[entry]);
+std::uint32_t TraceReplay::new_token(std::uint32_t position, Cycle issued) {
+  std::uint32_t t;
+  if (free_tokens_.empty()) {
+    t = static_cast<std::uint32_t>(token_issued_.size());
+    token_issued_.push_back(issued);
+    token_position_.push_back(position);
+  } else {
+    t = free_tokens_.back();
+    free_tokens_.pop_back();
+    token_issued_[t] = issued;
+    token_position_[t] = position;
+  }
+  return t;
+}
+
+void TraceReplay::answer_entry(std::uint32_t position, Cycle issued, Cycle now) {
+  if (options_.record_entries) {
+    const std::uint32_t i = trace_index_[position];
+    ++answers_[i];
+    answer_cycle_[i] = now;
+  }
+  latency_.add(now - issued);
   ++answered_;
   ++answered_count_;
   note_progress();
 }
 
-void TraceReplay::tick(Cycle now) {
-  now_ = now;
-  ticked_ = true;
-  for (Requester& r : req_) {
-    TimedQueue<std::uint32_t>& q = r.l1->responses();
-    // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
-    while (q.ready(now) && q.front() == kRetryToken) q.pop(), r.blocked = false;
-    if (q.ready(now)) {
-      answer(q.pop(), now);
-      --r.outstanding;
-      --in_flight_;
-      continue;
-    }
-    if (r.blocked || r.cursor == r.entries.size()) continue;
-    if (options_.max_outstanding && r.outstanding >= options_.max_outstanding) continue;
-    const std::uint32_t e = r.entries[r.cursor];
-    if (trace_[e].cycle > now) continue;
-    const AccessResult res = r.l1->access(trace_[e].addr, e, now);
-    if (res == AccessResult::kStall) {
-      ++stalls_;
-      r.blocked = true;
-      continue;
-    }
-    ++r.cursor;
-    ++issued_;
-    issue_cycle_[e] = now;
-    if (options_.record_outcomes) outcomes_[e] = res;
-    if (res == AccessResult::kHit) {
-      ++hits_;
-      answer(e, now + r.l1->config().geometry.hit_latency);
-    } else {
-      ++(res == AccessResult::kMiss ? misses_ : merged_);
-      ++r.outstanding;
-      ++in_flight_;
-    }
+void TraceReplay::answer(std::uint32_t token, Cycle now) {
+  answer_entry(token_position_[token], token_issued_[token], now);
+  free_tokens_.push_back(token);
+}
+
+void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
+  due_[requester] = std::min(due_[requester], ready);
+  next_ = std::min(next_, ready);
+}
+
+Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
+  if (blocked_[r] || cursor_[r] == end_[r]) return kNever;
+  if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) return kNever;
+  return std::max(pending_[cursor_[r]].not_before, now + 1);
+}
+
+void TraceReplay::visit(std::size_t r, Cycle now) {
+  TimedQueue<std::uint32_t>& q = *responses_[r];
+  // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
+  while (q.ready(now) && q.front() == kRetryToken) q.pop(), blocked_[r] = 0;
+  if (q.ready(now)) {
+    answer(q.pop(), now);
+    --outstanding_[r];
+    --in_flight_;
+    return;
+  }
+  if (blocked_[r] || cursor_[r] == end_[r]) return;
+  if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) return;
+  const std::uint32_t pos = cursor_[r];
+  const Pending& e = pending_[pos];
+  if (e.not_before > now) return;
+  // The token is taken only if the L1 parks it (a miss); the next free one is offered.
+  const std::uint32_t token = free_tokens_.empty() ? static_cast<std::uint32_t>(token_issued_.size()) : free_tokens_.back();
+  const AccessResult res = l1_[r]->access(e.addr, token, now);
+  if (res == AccessResult::kStall) {
+    ++stalls_;
+    blocked_[r] = 1;
+    return;
+  }
+  ++cursor_[r];
+  ++issued_;
+  if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
+  if (res == AccessResult::kHit) {
+    ++hits_;
+    answer_entry(pos, now, now + hit_latency_[r]);
+  } else {
+    ++(res == AccessResult::kMiss ? misses_ : merged_);
+    new_token(pos, now);
+    ++outstanding_[r];
+    ++in_flight_;
   }
 }
 
-Cycle TraceReplay::next_active() const {
-  Cycle n = kNever;
-  for (const Requester& r : req_) {
-    n = std::min(n, r.l1->responses().next_ready());
-    if (r.blocked || r.cursor == r.entries.size()) continue;
-    if (options_.max_outstanding && r.outstanding >= options_.max_outstanding) continue;
-    const Cycle at = trace_[r.entries[r.cursor]].cycle;
-    n = std::min(n, ticked_ ? std::max(at, now_ + 1) : at);
+void TraceReplay::tick(Cycle now) {
+  // Under --no-skip every requester is visited, which checks the due_ bookkeeping.
+  const bool only_due = skip_idle();
+  Cycle next = kNever;
+  for (std::size_t r = 0, n = due_.size(); r < n; ++r) {
+    if (due_[r] <= now || !only_due) {
+      visit(r, now);
+      due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
+    }
+    next = std::min(next, due_[r]);
   }
-  return n;
+  next_ = next;
 }
 
 bool TraceReplay::busy() const { return in_flight_ != 0; }
 
 void TraceReplay::dump(std::ostream& os) const {
   std::size_t blocked = 0;
-  for (const Requester& r : req_) blocked += r.blocked;
+  for (const std::uint8_t b : blocked_) blocked += b;
   os << "answered " << answered_ << "/" << trace_.size() << ", in flight " << in_flight_ << ", blocked requesters " << blocked;
 }
 

@@ -19,50 +19,72 @@ namespace lvbrt::sim {
 
 struct ReplayOptions {
   std::uint32_t max_outstanding = 0;  ///< per requester; 0 = unlimited (bounded by the RAB), 1 = blocking
-  bool record_outcomes = false;       ///< keep each entry's first lookup result (tests)
+  bool record_entries = false;        ///< keep per-entry first lookup result, answer count and cycle (tests)
 };
 
 /// Registers requests.{issued, answered, hits, misses, merged_misses, stalls} and the
 /// histogram requests.latency (core cycles from issue to answer).
+///
+/// Layout, for speed (docs/sim.md "Performance"): the trace is copied once into per-requester
+/// runs in issue order, so each requester reads its entries sequentially; the per-requester
+/// state lives in parallel arrays; each requester keeps the earliest cycle it can have work
+/// (`due_`), lowered by its L1's response queue through on_input, so a tick visits only the
+/// requesters that are due (under `--no-skip`, all of them). In-flight requests carry a small
+/// pool slot as their token, which holds the issue cycle for the latency histogram.
 class TraceReplay final : public Component {
  public:
   /// Adds itself to the system's engine (after the caches). The trace must outlive it.
   TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace, ReplayOptions options = {});
 
   void tick(Cycle now) override;
-  Cycle next_active() const override;
+  Cycle next_active() const override { return next_; }
   bool busy() const override;
   void dump(std::ostream& os) const override;
+  void on_input(std::uint32_t requester, Cycle ready) override;
 
   bool done() const { return answered_ == trace_.size(); }
   std::uint64_t answered() const { return answered_; }
-  /// How many times each entry was answered (conservation: all ones at the end).
+  /// How many times each entry was answered (conservation: all ones at the end; record_entries only).
   const std::vector<std::uint8_t>& answer_counts() const { return answers_; }
-  /// Core cycle at which each entry was answered.
+  /// Core cycle at which each entry was answered (record_entries only).
   const std::vector<Cycle>& answer_cycles() const { return answer_cycle_; }
-  /// First lookup result per entry (record_outcomes only).
+  /// First lookup result per entry (record_entries only).
   const std::vector<AccessResult>& outcomes() const { return outcomes_; }
 
  private:
-  struct Requester {
-    L1Cache* l1;
-    std::vector<std::uint32_t> entries;  // indices into trace_
-    std::size_t cursor = 0;
-    std::uint32_t outstanding = 0;
-    bool blocked = false;
+  struct Pending {  // one trace entry, in its requester's issue order
+    Cycle not_before;
+    std::uint64_t addr;
   };
-  void answer(std::uint32_t entry, Cycle now);
+  void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
+  Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
+  void answer(std::uint32_t token, Cycle now);
+  void answer_entry(std::uint32_t position, Cycle issued, Cycle now);
+  std::uint32_t new_token(std::uint32_t position, Cycle issued);
 
   MemorySystem& system_;
   std::span<const TraceEntry> trace_;
   ReplayOptions options_;
-  std::vector<Requester> req_;
+  // Per requester (unit index).
+  std::vector<L1Cache*> l1_;
+  std::vector<TimedQueue<std::uint32_t>*> responses_;
+  std::vector<Cycle> hit_latency_;
+  std::vector<std::uint32_t> cursor_, end_;  // positions in pending_
+  std::vector<std::uint32_t> outstanding_;
+  std::vector<std::uint8_t> blocked_;        // stalled: waits for the L1's retry notice
+  std::vector<Cycle> due_;                   // earliest cycle with possible work
+  // All entries grouped by requester, each group in file order.
+  std::vector<Pending> pending_;
+  std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
+  // In-flight tokens: issue cycle and position, with a free list.
+  std::vector<Cycle> token_issued_;
+  std::vector<std::uint32_t> token_position_, free_tokens_;
+  // Per trace entry (record_entries only).
   std::vector<std::uint8_t> answers_;
-  std::vector<Cycle> issue_cycle_, answer_cycle_;
+  std::vector<Cycle> answer_cycle_;
   std::vector<AccessResult> outcomes_;
   std::uint64_t answered_ = 0, in_flight_ = 0;
-  Cycle now_ = 0;
-  bool ticked_ = false;
+  Cycle next_ = kNever;
   std::uint64_t &issued_, &answered_count_, &hits_, &misses_, &merged_, &stalls_;
   Histogram& latency_;
 };
