@@ -17,8 +17,8 @@ class TagArray {
   bool access(std::uint64_t line) {
     const std::size_t base = set_base(line);
     for (std::size_t w = base; w < base + ways_; ++w)
-      if (tags_[w] == line) {
-        stamp_[w] = ++clock_;
+      if (ways_of_sets_[w].tag == line) {
+        ways_of_sets_[w].stamp = ++clock_;
         return true;
       }
     return false;
@@ -39,8 +39,11 @@ class TagArray {
 
   std::uint32_t sets_, ways_;
   std::uint64_t set_mask_;
-  std::vector<std::uint64_t> tags_;
-  std::vector<std::uint64_t> stamp_;  // last use; the smallest in a set is the LRU way
+  struct Way {
+    std::uint64_t tag = kInvalid;
+    std::uint64_t stamp = 0;  // last use; the smallest in a set is the LRU way
+  };
+  std::vector<Way> ways_of_sets_;  // set-major; tag and stamp side by side: one host cache line per set
   std::uint64_t clock_ = 0;
 };
 

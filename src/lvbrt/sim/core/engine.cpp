@@ -10,6 +10,7 @@ void Engine::add(Component& c) {
   c.slot_ = components_.size();
   components_.push_back(&c);
   next_.push_back(kNeverPs);
+  next_cycle_.push_back(kNever);
   period_.push_back(c.clock().period_ps());
   last_.push_back(kNever);
 }
@@ -32,6 +33,7 @@ void Engine::begin_run() {
     next_[i] = std::min(next_[i], components_[i]->clock().ps(c));
     if (last_[i] != kNever && next_[i] != kNeverPs && next_[i] <= last_[i] * period_[i])
       next_[i] = (last_[i] + 1) * period_[i];
+    next_cycle_[i] = next_[i] == kNeverPs ? kNever : next_[i] / period_[i];
     min_ = std::min(min_, next_[i]);
   }
   last_progress_ = now_;
@@ -62,12 +64,15 @@ bool Engine::skip_step() {
   const std::size_t n = components_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (next_[i] <= t) {
-      const Cycle c = t / period_[i];
+      // Due times are edges of the component's clock, normally exactly t; the division is
+      // only the fallback for a wake that named a past cycle.
+      const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
       components_[i]->tick(c);
       ++ticks_;
       last_[i] = c;
       Cycle nc = components_[i]->next_active();
       if (nc <= c) nc = c + 1;
+      next_cycle_[i] = nc;
       next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
     }
     if (next_[i] < min_) min_ = next_[i];
@@ -96,6 +101,7 @@ bool Engine::no_skip_step() {
   }
   // Keep the skip-mode bookkeeping valid in case the mode is switched between runs.
   for (auto& v : next_) v = kNeverPs;
+  for (auto& v : next_cycle_) v = kNever;
   min_ = kNeverPs;
   return true;
 }

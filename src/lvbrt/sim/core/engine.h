@@ -46,9 +46,10 @@ class Engine {
   /// Every component's name, next active cycle, busy flag and own dump.
   std::string dump() const;
 
-  /// Used by Component::wake: work for component `slot` at absolute time t.
-  void wake(std::size_t slot, Ps t) {
-    if (t < next_[slot]) next_[slot] = t;
+  /// Used by Component::wake: work for component `slot` at absolute time t, which is cycle c
+  /// of its clock.
+  void wake(std::size_t slot, Ps t, Cycle c) {
+    if (t < next_[slot]) next_[slot] = t, next_cycle_[slot] = c;
     if (t < min_) min_ = t;
   }
   void note_progress() { last_progress_ = now_; }
@@ -63,6 +64,7 @@ class Engine {
   EngineOptions options_;
   std::vector<Component*> components_;
   std::vector<Ps> next_;        // due time per component (skip mode)
+  std::vector<Cycle> next_cycle_;  // the same as a cycle of the component's clock (saves a division per tick)
   std::vector<Ps> period_;      // clock period per component
   std::vector<Cycle> last_;     // last ticked cycle per component, kNever before the first
   Ps now_ = 0;
@@ -73,7 +75,7 @@ class Engine {
 };
 
 inline void Component::wake(Cycle c) {
-  if (engine_) engine_->wake(slot_, clock_.ps(c));
+  if (engine_) engine_->wake(slot_, clock_.ps(c), c);
 }
 inline void Component::note_progress() {
   if (engine_) engine_->note_progress();

@@ -40,7 +40,10 @@ class TimedQueue {
   void push_ready(Cycle ready, const T& value) {
     assert(can_push());
     assert(size_ == 0 || ready >= back_ready_);
-    Slot& s = slots_[(head_ + size_) % slots_.size()];
+    // Wrap by compare, not %: a division per push/pop was a measurable cost.
+    std::size_t tail = head_ + size_;
+    if (tail >= slots_.size()) tail -= slots_.size();
+    Slot& s = slots_[tail];
     s.ready = ready;
     s.value = value;
     ++size_;
@@ -63,7 +66,7 @@ class TimedQueue {
   T pop() {
     assert(size_);
     T v = slots_[head_].value;
-    head_ = (head_ + 1) % slots_.size();
+    if (++head_ == slots_.size()) head_ = 0;
     --size_;
     return v;
   }

@@ -236,7 +236,7 @@ bool DramChannel::issue(Cycle c) {
       const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
       column(c, b);
       cmd_ok_ = c + 1;
-      prio_ = (b + 1) % nbk;
+      prio_ = b + 1 == nbk ? 0 : b + 1;
       if (freed) assign_idle_banks();
       return freed;
     }
@@ -250,7 +250,7 @@ bool DramChannel::issue(Cycle c) {
     else
       row_command(c, b, DramCommand::kPrecharge, bank.open_row);
     cmd_ok_ = c + 1;
-    prio_ = (b + 1) % nbk;
+    prio_ = b + 1 == nbk ? 0 : b + 1;
   }
   return false;
 }
