@@ -24,9 +24,14 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
 }
 
 void L2Cache::attach(L1Cache& l1) {
+  l1.requests().set_consumer(this, static_cast<std::uint32_t>(l1s_.size()));
   l1s_.push_back(&l1);
-  l1.requests().set_consumer(this);
+  request_ready_.push_back(l1.requests().next_ready());
 }
+
+// Queue entries are in ready order, so a push changes the head's ready cycle only when the
+// queue was empty.
+void L2Cache::on_input(std::uint32_t l1, Cycle ready) { request_ready_[l1] = std::min(request_ready_[l1], ready); }
 
 void L2Cache::on_complete(std::uint64_t id, Ps t) {
   returns_.push_ready(clock().cycle_after(t), static_cast<std::uint32_t>(id));
@@ -95,8 +100,8 @@ void L2Cache::tick(Cycle now) {
   for (std::size_t k = 0; k < n; ++k) {
     std::size_t i = rr_ + k;
     if (i >= n) i -= n;
+    if (request_ready_[i] > now) continue;
     TimedQueue<std::uint64_t>& q = l1s_[i]->requests();
-    if (!q.ready(now)) continue;
     const std::uint64_t line = q.front();
     const std::uint64_t bank_bit = std::uint64_t{1} << (line & bank_mask);
     if (banks_used & bank_bit) {
@@ -110,6 +115,7 @@ void L2Cache::tick(Cycle now) {
       break;
     }
     q.pop();
+    request_ready_[i] = q.next_ready();
     banks_used |= bank_bit;
     if (first == n) first = i;
   }
@@ -120,7 +126,7 @@ Cycle L2Cache::next_active() const {
   Cycle n = returns_.next_ready();
   if (!waiting_memory_) n = std::min(n, to_memory_.next_ready());
   if (!blocked_)
-    for (const L1Cache* l1 : l1s_) n = std::min(n, l1->requests().next_ready());
+    for (const Cycle r : request_ready_) n = std::min(n, r);
   return n;
 }
 

@@ -33,6 +33,7 @@ class L2Cache final : public Component, public MemoryClient {
   Cycle next_active() const override;
   bool busy() const override;
   void dump(std::ostream& os) const override;
+  void on_input(std::uint32_t l1, Cycle ready) override;
 
   // MemoryClient
   void on_complete(std::uint64_t id, Ps t) override;
@@ -53,6 +54,9 @@ class L2Cache final : public Component, public MemoryClient {
   TagArray tags_;
   MshrFile mshr_;
   std::vector<L1Cache*> l1s_;
+  // Ready cycle of each L1 request queue's head (kNever when empty), kept here so the
+  // per-cycle round-robin scan reads one array instead of every L1's queue.
+  std::vector<Cycle> request_ready_;
   TimedQueue<std::uint32_t> to_memory_;  // MSHR entries whose read leaves after the lookup
   TimedQueue<std::uint32_t> returns_;    // MSHR entries whose line came back
   std::size_t rr_ = 0;                   // first L1 to consider next cycle
