@@ -1,6 +1,13 @@
 // Simulated memory requests per host second (issue 6 target: >= 20 M/s on one core) for the
 // synthetic stream and random traces through the default memory system (Table 2 caches,
 // 8 x GDDR3). Run: build/bench/lvbrt_bench_sim_mem --benchmark_counters_tabular=true
+//
+// Two timings per trace (docs/sim.md "Performance"):
+//  * BM_SimMem<Kind>: the whole run_replay() call, as `lvbrt sim-mem` does it: building the
+//    memory system, grouping the trace by requester, the simulation, finalize and the JSON.
+//  * BM_SimMem<Kind>Simulate: only the engine run; the system and the per-trace state are
+//    built with the timer paused.
+// The trace itself is generated once, outside both.
 
 #include <benchmark/benchmark.h>
 
@@ -17,6 +24,11 @@ std::vector<TraceEntry> make(const char* kind, std::uint64_t count) {
   return make_synthetic(o);
 }
 
+void set_rate(benchmark::State& state, std::size_t requests) {
+  state.counters["req_per_s"] =
+      benchmark::Counter(static_cast<double>(requests) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void replay(benchmark::State& state, const char* kind) {
   const auto trace = make(kind, static_cast<std::uint64_t>(state.range(0)));
   const MemoryConfig cfg;
@@ -28,18 +40,39 @@ void replay(benchmark::State& state, const char* kind) {
     gbps = run.stats["dram"]["total"]["bandwidth_gbps"].get<double>();
     benchmark::DoNotOptimize(run.result.end_ps);
   }
-  state.counters["req_per_s"] =
-      benchmark::Counter(static_cast<double>(trace.size()) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  set_rate(state, trace.size());
   state.counters["sim_cycles"] = cycles;
   state.counters["l1_trv_hit"] = l1_hit;
   state.counters["dram_GBps"] = gbps;
 }
 
+void simulate_only(benchmark::State& state, const char* kind) {
+  const auto trace = make(kind, static_cast<std::uint64_t>(state.range(0)));
+  const MemoryConfig cfg;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto system = std::make_unique<MemorySystem>(cfg);
+    auto replayer = std::make_unique<TraceReplay>(*system, trace);
+    state.ResumeTiming();
+    system->engine().run([&] { return replayer->done(); });
+    benchmark::DoNotOptimize(system->engine().now());
+    state.PauseTiming();
+    replayer.reset();
+    system.reset();
+    state.ResumeTiming();
+  }
+  set_rate(state, trace.size());
+}
+
 void BM_SimMemStream(benchmark::State& s) { replay(s, "stream"); }
 void BM_SimMemRandom(benchmark::State& s) { replay(s, "random"); }
+void BM_SimMemStreamSimulate(benchmark::State& s) { simulate_only(s, "stream"); }
+void BM_SimMemRandomSimulate(benchmark::State& s) { simulate_only(s, "random"); }
 
 BENCHMARK(BM_SimMemStream)->Arg(1 << 20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SimMemRandom)->Arg(1 << 18)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimMemStreamSimulate)->Arg(1 << 20)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimMemRandomSimulate)->Arg(1 << 18)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

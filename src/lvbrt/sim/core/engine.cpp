@@ -59,24 +59,25 @@ bool Engine::skip_step() {
   if (t - last_progress_ > options_.watchdog_ps) check_watchdog(t);
   now_ = t;
   ++steps_;
-  // Wakes raised during this pass are strictly later than t, so they only lower min_.
-  min_ = kNeverPs;
+  // Wakes raised during this pass are strictly later than t; the next step's time is taken
+  // afterwards in a separate pass, a plain minimum over one array that the compiler vectorizes.
   const std::size_t n = components_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    if (next_[i] <= t) {
-      // Due times are edges of the component's clock, normally exactly t; the division is
-      // only the fallback for a wake that named a past cycle.
-      const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
-      components_[i]->tick(c);
-      ++ticks_;
-      last_[i] = c;
-      Cycle nc = components_[i]->next_active();
-      if (nc <= c) nc = c + 1;
-      next_cycle_[i] = nc;
-      next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
-    }
-    if (next_[i] < min_) min_ = next_[i];
+    if (next_[i] > t) continue;
+    // Due times are edges of the component's clock, normally exactly t; the division is only
+    // the fallback for a wake that named a past cycle.
+    const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
+    components_[i]->tick(c);
+    ++ticks_;
+    last_[i] = c;
+    Cycle nc = components_[i]->next_active();
+    if (nc <= c) nc = c + 1;
+    next_cycle_[i] = nc;
+    next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
   }
+  Ps next = kNeverPs;
+  for (const Ps p : next_) next = std::min(next, p);
+  min_ = next;
   return true;
 }
 

@@ -24,6 +24,11 @@ class AddressMap {
   AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const std::string& mask, std::uint32_t banks);
 
   DramLocation decode(std::uint64_t addr) const;
+  /// Only the channel field of decode(addr) (what the facade's can_accept needs).
+  std::uint32_t channel(std::uint64_t addr) const {
+    const std::uint64_t chunk = addr >> channel_bit_;
+    return static_cast<std::uint32_t>(pow2_channels_ ? chunk & (channels_ - 1) : chunk % channels_);
+  }
 
   std::uint32_t bank_bits() const { return bank_bits_; }
   std::uint32_t column_bits() const { return column_bits_; }

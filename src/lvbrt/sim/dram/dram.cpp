@@ -84,7 +84,7 @@ std::uint16_t Dram::add_client(MemoryClient& client) {
 }
 
 bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
-  if (channels_[map_.decode(addr).channel].can_accept()) return true;
+  if (channels_[map_.channel(addr)].can_accept()) return true;
   if (client < wants_space_.size()) wants_space_[client] = true;
   return false;
 }

@@ -148,14 +148,13 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 void TraceReplay::tick(Cycle now) {
   // Under --no-skip every requester is visited, which checks the due_ bookkeeping.
   const bool only_due = skip_idle();
-  Cycle next = kNever;
   for (std::size_t r = 0, n = due_.size(); r < n; ++r) {
-    if (due_[r] <= now || !only_due) {
-      visit(r, now);
-      due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
-    }
-    next = std::min(next, due_[r]);
+    if (due_[r] > now && only_due) continue;
+    visit(r, now);
+    due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
   }
+  Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes
+  for (const Cycle d : due_) next = std::min(next, d);
   next_ = next;
 }
 

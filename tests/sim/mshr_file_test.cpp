@@ -1,0 +1,40 @@
+// MshrFile's line index (open addressing with backward-shift deletion) against a plain map,
+// under random allocate / release / find with lines that collide in the index.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "lvbrt/sim/cache/mshr_file.h"
+
+namespace lvbrt::sim {
+namespace {
+
+TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
+  for (const std::uint32_t entries : {1u, 2u, 3u, 16u, 64u}) {
+    SCOPED_TRACE(entries);
+    MshrFile file(entries, 2);
+    std::map<std::uint64_t, int> model;  // line -> entry
+    std::mt19937_64 rng(entries);
+    for (int step = 0; step < 20000; ++step) {
+      // Few distinct lines, so finds hit often and probe runs overlap.
+      const std::uint64_t line = rng() % (3 * entries + 5);
+      const auto it = model.find(line);
+      ASSERT_EQ(file.find(line), it == model.end() ? -1 : it->second);
+      if (it != model.end() && rng() % 2) {
+        file.release(it->second);
+        model.erase(it);
+      } else if (it == model.end()) {
+        const int e = file.allocate(line);
+        ASSERT_EQ(e < 0, model.size() == entries);
+        if (e >= 0) model[line] = e;
+      }
+      ASSERT_EQ(file.in_use(), model.size());
+    }
+    for (const auto& [line, e] : model) EXPECT_EQ(file.find(line), e);
+  }
+}
+
+}  // namespace
+}  // namespace lvbrt::sim
