@@ -45,7 +45,8 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
   }
   std::uint32_t offset = 0;
   for (std::size_t u = 0; u < units; ++u) cursor_[u] = end_[u] = offset, offset += count[u];
-  pending_.resize(trace.size());
+  // Every element is written below: no zero-fill pass over what can be tens of megabytes.
+  pending_ = std::make_unique_for_overwrite<Pending[]>(trace.size());
   if (options_.record_entries) {
     trace_index_.resize(trace.size());
     answers_.assign(trace.size(), 0);

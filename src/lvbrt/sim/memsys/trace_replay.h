@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -74,7 +75,7 @@ class TraceReplay final : public Component {
   std::vector<std::uint8_t> blocked_;        // stalled: waits for the L1's retry notice
   std::vector<Cycle> due_;                   // earliest cycle with possible work
   // All entries grouped by requester, each group in file order.
-  std::vector<Pending> pending_;
+  std::unique_ptr<Pending[]> pending_;
   std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
   // In-flight tokens: issue cycle and position, with a free list.
   std::vector<Cycle> token_issued_;
