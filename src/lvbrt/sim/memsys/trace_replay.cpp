@@ -9,6 +9,9 @@
 #include "lvbrt/sim/core/engine.h"
 
 namespace lvbrt::sim {
+namespace {
+constexpr std::uint32_t kPrefetchAhead = 16;  // entries (four host cache lines)
+}  // namespace
 
 TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace, ReplayOptions options)
     : Component("trace", system.core_clock()),
@@ -133,6 +136,9 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
     return;
   }
   ++cursor_[r];
+  // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with that
+  // many streams, and the next entry's load was the front end's main stall.
+  if (pos + kPrefetchAhead < end_[r]) __builtin_prefetch(&pending_[pos + kPrefetchAhead]);
   ++issued_;
   if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
   if (res == AccessResult::kHit) {
