@@ -23,6 +23,7 @@ std::string DramConfig::validate() const {
   }
   if (sched_queue == 0 || sched_queue > 4096) return "sched_queue: must be between 1 and 4096";
   if ((timing.nbk & (timing.nbk - 1)) != 0) return "timing.nbk: must be a power of two";
+  if (timing.nbk > 64) return "timing.nbk: must be at most 64";  // the channel keeps banks in 64-bit masks
   for (const TimingParam& p : timing_params())
     if (timing.*p.member < p.min) return std::string("timing.") + p.name + ": must be at least " + std::to_string(p.min);
   if (refresh && (timing.tREFI == 0 || timing.tRFC == 0)) return "refresh: needs timing.tREFI and timing.tRFC above 0";

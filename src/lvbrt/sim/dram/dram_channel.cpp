@@ -1,6 +1,7 @@
 #include "lvbrt/sim/dram/dram_channel.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 
 namespace lvbrt::sim {
@@ -226,22 +227,31 @@ bool DramChannel::issue(Cycle c) {
   const auto nbk = static_cast<std::uint32_t>(banks_.size());
   Cycle limit[kSteps];
   channel_limits(limit);
-  // Column commands first, then row commands; banks scanned round-robin from prio_.
-  int row_bank = -1;
-  for (std::uint32_t k = 0; k < nbk; ++k) {
-    const std::uint32_t b = prio_ + k < nbk ? prio_ + k : prio_ + k - nbk;
+  // Column commands first, then row commands; banks taken round-robin from prio_. Which bank
+  // is legal is unpredictable, so the legal ones are gathered as bit masks without branches
+  // and the first at or after prio_ wins.
+  std::uint64_t column_legal = 0, row_legal = 0;
+  for (std::uint32_t b = 0; b < nbk; ++b) {
     const std::uint8_t step = bank_step_[b];
-    if (std::max(bank_ready_[b], limit[step]) > c) continue;  // idle banks are kNever
-    if (step == kStepRead || step == kStepWrite) {
-      const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
-      column(c, b);
-      cmd_ok_ = c + 1;
-      prio_ = b + 1 == nbk ? 0 : b + 1;
-      if (freed) assign_idle_banks();
-      return freed;
-    }
-    if (row_bank < 0) row_bank = static_cast<int>(b);
+    const std::uint64_t legal = std::max(bank_ready_[b], limit[step]) <= c;  // idle banks are kNever
+    const std::uint64_t is_column = step <= kStepWrite;
+    column_legal |= (legal & is_column) << b;
+    row_legal |= (legal & ~is_column) << b;
   }
+  const auto first_from_prio = [this](std::uint64_t legal) {
+    const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);
+    return static_cast<std::uint32_t>(std::countr_zero(at_or_after ? at_or_after : legal));
+  };
+  if (column_legal) {
+    const std::uint32_t b = first_from_prio(column_legal);
+    const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
+    column(c, b);
+    cmd_ok_ = c + 1;
+    prio_ = b + 1 == nbk ? 0 : b + 1;
+    if (freed) assign_idle_banks();
+    return freed;
+  }
+  const int row_bank = row_legal ? static_cast<int>(first_from_prio(row_legal)) : -1;
   if (row_bank >= 0) {
     const auto b = static_cast<std::uint32_t>(row_bank);
     const Bank& bank = banks_[b];
