@@ -230,10 +230,12 @@ bool DramChannel::issue(Cycle c) {
   // Column commands first, then row commands; banks taken round-robin from prio_. Which bank
   // is legal is unpredictable, so the legal ones are gathered as bit masks without branches
   // and the first at or after prio_ wins.
+  std::uint32_t step_ok = 0;  // bit s: the channel allows step s now
+  for (std::uint32_t st = 0; st < kSteps; ++st) step_ok |= std::uint32_t{limit[st] <= c} << st;
   std::uint64_t column_legal = 0, row_legal = 0;
   for (std::uint32_t b = 0; b < nbk; ++b) {
     const std::uint8_t step = bank_step_[b];
-    const std::uint64_t legal = std::max(bank_ready_[b], limit[step]) <= c;  // idle banks are kNever
+    const std::uint64_t legal = (bank_ready_[b] <= c) & (step_ok >> step);  // idle banks are kNever
     const std::uint64_t is_column = step <= kStepWrite;
     column_legal |= (legal & is_column) << b;
     row_legal |= (legal & ~is_column) << b;
