@@ -76,12 +76,19 @@ void DramChannel::accept_arrivals(Cycle c) {
 // row buffer cannot change before this request's own commands. A scheduler only hands a bank
 // its own requests, so banks with none queued are not asked.
 void DramChannel::assign_idle_banks() {
+  const auto nbk = static_cast<std::uint32_t>(banks_.size());
   bool changed = true;
   while (changed && !queue_.empty()) {
     changed = false;
-    for (std::uint32_t b = 0; b < banks_.size(); ++b) {
+    // The banks to ask, in bank order, gathered without branches (idle banks have
+    // bank_ready_ kNever). A pass changes only the banks it assigns, so the set stays valid.
+    std::uint64_t candidates = 0;
+    for (std::uint32_t b = 0; b < nbk; ++b)
+      candidates |= static_cast<std::uint64_t>((bank_ready_[b] == kNever) & (queued_for_bank_[b] != 0)) << b;
+    for (; candidates != 0; candidates &= candidates - 1) {
+      const auto b = static_cast<std::uint32_t>(std::countr_zero(candidates));
       Bank& bank = banks_[b];
-      if (bank.current >= 0 || queued_for_bank_[b] == 0) continue;
+      assert(bank.current < 0 && queued_for_bank_[b] != 0);
       const int k = scheduler_.pick(view_, b, bank.open_row);
       if (k < 0) continue;
       const int s = queue_[static_cast<std::size_t>(k)];
