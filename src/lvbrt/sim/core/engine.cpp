@@ -1,6 +1,8 @@
 #include "lvbrt/sim/core/engine.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <sstream>
 
 namespace lvbrt::sim {
@@ -61,19 +63,26 @@ bool Engine::skip_step() {
   ++steps_;
   // Wakes raised during this pass are strictly later than t; the next step's time is taken
   // afterwards in a separate pass, a plain minimum over one array that the compiler vectorizes.
+  // Which components are due is gathered as bit masks first (a branch per component
+  // mispredicted often); ticking them in index order keeps the list order.
   const std::size_t n = components_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (next_[i] > t) continue;
-    // Due times are edges of the component's clock, normally exactly t; the division is only
-    // the fallback for a wake that named a past cycle.
-    const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
-    components_[i]->tick(c);
-    ++ticks_;
-    last_[i] = c;
-    Cycle nc = components_[i]->next_active();
-    if (nc <= c) nc = c + 1;
-    next_cycle_[i] = nc;
-    next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
+  for (std::size_t base = 0; base < n; base += 64) {
+    std::uint64_t due = 0;
+    const std::size_t end = std::min(n, base + 64);
+    for (std::size_t i = base; i < end; ++i) due |= static_cast<std::uint64_t>(next_[i] <= t) << (i - base);
+    for (; due != 0; due &= due - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
+      // Due times are edges of the component's clock, normally exactly t; the division is only
+      // the fallback for a wake that named a past cycle.
+      const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
+      components_[i]->tick(c);
+      ++ticks_;
+      last_[i] = c;
+      Cycle nc = components_[i]->next_active();
+      if (nc <= c) nc = c + 1;
+      next_cycle_[i] = nc;
+      next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
+    }
   }
   Ps next = kNeverPs;
   for (const Ps p : next_) next = std::min(next, p);

@@ -1,6 +1,7 @@
 #include "lvbrt/sim/memsys/trace_replay.h"
 
 #include <algorithm>
+#include <bit>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -155,10 +156,18 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 void TraceReplay::tick(Cycle now) {
   // Under --no-skip every requester is visited, which checks the due_ bookkeeping.
   const bool only_due = skip_idle();
-  for (std::size_t r = 0, n = due_.size(); r < n; ++r) {
-    if (due_[r] > now && only_due) continue;
-    visit(r, now);
-    due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
+  const std::size_t n = due_.size();
+  // The due requesters are gathered as bit masks first (a branch per requester mispredicted
+  // often), then visited in index order.
+  for (std::size_t base = 0; base < n; base += 64) {
+    const std::size_t end = std::min(n, base + 64);
+    std::uint64_t due = 0;
+    for (std::size_t r = base; r < end; ++r) due |= static_cast<std::uint64_t>(due_[r] <= now || !only_due) << (r - base);
+    for (; due != 0; due &= due - 1) {
+      const std::size_t r = base + static_cast<std::size_t>(std::countr_zero(due));
+      visit(r, now);
+      due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
+    }
   }
   Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes
   for (const Cycle d : due_) next = std::min(next, d);
