@@ -1,6 +1,8 @@
 #include "lvbrt/sim/core/engine.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <sstream>
 
 namespace lvbrt::sim {
@@ -10,6 +12,7 @@ void Engine::add(Component& c) {
   c.slot_ = components_.size();
   components_.push_back(&c);
   next_.push_back(kNeverPs);
+  next_cycle_.push_back(kNever);
   period_.push_back(c.clock().period_ps());
   last_.push_back(kNever);
 }
@@ -32,6 +35,7 @@ void Engine::begin_run() {
     next_[i] = std::min(next_[i], components_[i]->clock().ps(c));
     if (last_[i] != kNever && next_[i] != kNeverPs && next_[i] <= last_[i] * period_[i])
       next_[i] = (last_[i] + 1) * period_[i];
+    next_cycle_[i] = next_[i] == kNeverPs ? kNever : next_[i] / period_[i];
     min_ = std::min(min_, next_[i]);
   }
   last_progress_ = now_;
@@ -57,21 +61,32 @@ bool Engine::skip_step() {
   if (t - last_progress_ > options_.watchdog_ps) check_watchdog(t);
   now_ = t;
   ++steps_;
-  // Wakes raised during this pass are strictly later than t, so they only lower min_.
-  min_ = kNeverPs;
+  // Wakes raised during this pass are strictly later than t; the next step's time is taken
+  // afterwards in a separate pass, a plain minimum over one array that the compiler vectorizes.
+  // Which components are due is gathered as bit masks first (a branch per component
+  // mispredicted often); ticking them in index order keeps the list order.
   const std::size_t n = components_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (next_[i] <= t) {
-      const Cycle c = t / period_[i];
+  for (std::size_t base = 0; base < n; base += 64) {
+    std::uint64_t due = 0;
+    const std::size_t end = std::min(n, base + 64);
+    for (std::size_t i = base; i < end; ++i) due |= static_cast<std::uint64_t>(next_[i] <= t) << (i - base);
+    for (; due != 0; due &= due - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
+      // Due times are edges of the component's clock, normally exactly t; the division is only
+      // the fallback for a wake that named a past cycle.
+      const Cycle c = next_[i] == t ? next_cycle_[i] : t / period_[i];
       components_[i]->tick(c);
       ++ticks_;
       last_[i] = c;
       Cycle nc = components_[i]->next_active();
       if (nc <= c) nc = c + 1;
+      next_cycle_[i] = nc;
       next_[i] = nc == kNever ? kNeverPs : nc * period_[i];
     }
-    if (next_[i] < min_) min_ = next_[i];
   }
+  Ps next = kNeverPs;
+  for (const Ps p : next_) next = std::min(next, p);
+  min_ = next;
   return true;
 }
 
@@ -96,6 +111,7 @@ bool Engine::no_skip_step() {
   }
   // Keep the skip-mode bookkeeping valid in case the mode is switched between runs.
   for (auto& v : next_) v = kNeverPs;
+  for (auto& v : next_cycle_) v = kNever;
   min_ = kNeverPs;
   return true;
 }

@@ -22,8 +22,10 @@ class TimedQueue {
     assert(capacity >= 1 && delay >= 1);
   }
 
-  /// The component that pops this queue; it is woken when an entry becomes visible.
-  void set_consumer(Component* c) { consumer_ = c; }
+  /// The component that pops this queue; it is woken when an entry becomes visible, and with
+  /// a port also told which queue (Component::on_input).
+  void set_consumer(Component* c, std::uint32_t port = kNoPort) { consumer_ = c, port_ = port; }
+  static constexpr std::uint32_t kNoPort = 0xffffffffu;
 
   std::size_t capacity() const { return slots_.size(); }
   std::size_t size() const { return size_; }
@@ -38,12 +40,18 @@ class TimedQueue {
   void push_ready(Cycle ready, const T& value) {
     assert(can_push());
     assert(size_ == 0 || ready >= back_ready_);
-    Slot& s = slots_[(head_ + size_) % slots_.size()];
+    // Wrap by compare, not %: a division per push/pop was a measurable cost.
+    std::size_t tail = head_ + size_;
+    if (tail >= slots_.size()) tail -= slots_.size();
+    Slot& s = slots_[tail];
     s.ready = ready;
     s.value = value;
     ++size_;
     back_ready_ = ready;
-    if (consumer_) consumer_->wake(ready);
+    if (consumer_) {
+      consumer_->wake(ready);
+      if (port_ != kNoPort) consumer_->on_input(port_, ready);
+    }
   }
 
   /// True when the head entry is visible at cycle now.
@@ -58,7 +66,7 @@ class TimedQueue {
   T pop() {
     assert(size_);
     T v = slots_[head_].value;
-    head_ = (head_ + 1) % slots_.size();
+    if (++head_ == slots_.size()) head_ = 0;
     --size_;
     return v;
   }
@@ -73,6 +81,7 @@ class TimedQueue {
   Cycle back_ready_ = 0;
   Cycle delay_;
   Component* consumer_ = nullptr;
+  std::uint32_t port_ = kNoPort;
 };
 
 }  // namespace lvbrt::sim
