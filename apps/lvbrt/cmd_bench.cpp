@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -26,7 +28,19 @@ struct BenchArgs {
   int repeats = 3;
   std::size_t random_rays = 1000000;
   bool json = false;
+  std::string dump;  // file for every query result (identity checks across versions)
 };
+
+// Writes the raw results so that two builds can be compared byte for byte (cmp).
+void dump_results(const std::string& path, std::span<const RayHit> camera, std::span<const std::uint8_t> shadow,
+                  std::span<const RayHit> random) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  std::fwrite(camera.data(), sizeof(RayHit), camera.size(), f);
+  std::fwrite(shadow.data(), 1, shadow.size(), f);
+  std::fwrite(random.data(), sizeof(RayHit), random.size(), f);
+  std::fclose(f);
+}
 
 // Best of `repeats` wall times of `work`, which traces `count` rays.
 template <class Work>
@@ -84,6 +98,13 @@ void run_accel(const BenchArgs& args) {
                   best_mrays(args.repeats, shadow.size(), [&] { embree->occluded(shadow, blocked); })});
   closest("random", random);
 
+  if (!args.dump.empty()) {
+    std::vector<RayHit> random_hits(random.size());
+    tree.intersect(random, random_hits);
+    tree.occluded(shadow, blocked);
+    dump_results(args.dump, hits, blocked, random_hits);
+  }
+
   if (args.json) {
     nlohmann::json j = {{"scene", scene.source}, {"threads", threads}, {"triangles", triangles.size()},
                         {"kd_preset", args.kd.preset}, {"build_seconds", {{"kdtree", kd_build}, {"embree", embree_build}}},
@@ -115,6 +136,7 @@ void register_bench(CLI::App& app) {
   accel->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   accel->add_option("--random-rays", args->random_rays, "Number of random rays")->check(CLI::Range(1, 100000000))->capture_default_str();
   accel->add_flag("--json", args->json, "Print JSON on stdout");
+  accel->add_option("--dump", args->dump, "Write every kd-tree query result (camera hits, shadow flags, random hits) to this file");
   accel->callback([args] { run_accel(*args); });
 }
 

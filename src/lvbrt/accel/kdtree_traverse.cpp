@@ -1,77 +1,30 @@
-// Stack-based kd-tree traversal, front to back (closest hit) or until the first hit (any hit).
-
-#include <tbb/parallel_for.h>
-
-#include <algorithm>
-#include <cmath>
+// Stack-based kd-tree traversal of one ray, front to back (closest hit) or until the first hit
+// (any hit). The batch queries trace coherent groups as packets (kdtree_packet.cpp) with the
+// same per-ray results.
 
 #include "lvbrt/accel/kdtree.h"
+#include "lvbrt/accel/kdtree_packet.h"
+#include "lvbrt/accel/kdtree_traverse_common.h"
 
 namespace lvbrt {
+namespace kd_detail {
 namespace {
-
-constexpr int kStackSize = 64;  // depth_limit() caps depth at 60
-
-// Relative error allowed in computed plane-crossing times (about 8 float ulps).
-constexpr float kTimeTolerance = 1e-6f;
 
 struct StackEntry {
   std::uint32_t node;
   float t0, t1;
 };
 
-// Clips [tmin, tmax] to the box; false when the ray misses it.
-bool clip_to_box(const Ray& ray, const Vec3f& inv_dir, const Aabbf& box, float& t0, float& t1) {
-  t0 = ray.tmin;
-  t1 = ray.tmax;
-  for (int k = 0; k < 3; ++k) {
-    if (ray.dir[k] == 0.0f) {
-      if (ray.org[k] < box.lo[k] || ray.org[k] > box.hi[k]) return false;
-      continue;
-    }
-    float a = (box.lo[k] - ray.org[k]) * inv_dir[k];
-    float b = (box.hi[k] - ray.org[k]) * inv_dir[k];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return false;
-  }
-  return true;
-}
-
-// Largest coordinate magnitude (box and origin) over |dir| per axis: the scale of the
-// absolute rounding error of slab times.
-float box_scale(const Aabbf& box, const Ray& ray, const Vec3f& inv_dir) {
-  float s = 0;
-  for (int k = 0; k < 3; ++k)
-    if (ray.dir[k] != 0.0f)
-      s = std::max(s, std::max({std::abs(box.lo[k]), std::abs(box.hi[k]), std::abs(ray.org[k])}) * std::abs(inv_dir[k]));
-  return s;
-}
-
-bool inside_widened(const Aabbf& box, const Vec3f& p, float tol) {
-  for (int k = 0; k < 3; ++k)
-    if (!(p[k] >= box.lo[k] - tol && p[k] <= box.hi[k] + tol)) return false;
-  return true;
-}
-
-}  // namespace
-
-// Walks the tree in front-to-back order and calls `visit_leaf(node, t0, t1)` for every leaf
+// Walks the tree in front-to-back order and calls `visit_leaf(node)` for every non-empty leaf
 // whose interval is reached; the visitor returns false to stop. `far_bound` gives the current
-// upper end of the search interval (the closest hit so far).
+// upper end of the search interval (the closest hit so far). Empty leaves are skipped: visiting
+// one changes nothing.
 template <class LeafVisitor, class FarBound>
-static void traverse(const KdTree& tree, const Ray& ray, LeafVisitor&& visit_leaf, FarBound&& far_bound) {
-  const auto& nodes = tree.nodes();
-  if (nodes.empty() || tree.bounds().empty()) return;
-  const Vec3f inv_dir{1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z};
+void traverse(const KdTree& tree, const Ray& ray, LeafVisitor&& visit_leaf, FarBound&& far_bound) {
+  const Vec3f inv_dir = inverse_direction(ray);
   float t0, t1;
-  if (!clip_to_box(ray, inv_dir, tree.bounds(), t0, t1)) return;
-  {  // the same allowance for the root interval (flat scenes give t0 == t1)
-    const float slack = kTimeTolerance * (std::abs(t0) + std::abs(t1) + box_scale(tree.bounds(), ray, inv_dir));
-    t0 = std::max(ray.tmin, t0 - slack);
-    t1 += slack;
-  }
+  if (!root_interval(tree, ray, inv_dir, t0, t1)) return;
+  const KdNode* nodes = tree.nodes().data();
   // Plain arrays: the split axis indexes them without branching.
   const float org[3] = {ray.org.x, ray.org.y, ray.org.z};
   const float inv[3] = {inv_dir.x, inv_dir.y, inv_dir.z};
@@ -119,7 +72,7 @@ static void traverse(const KdTree& tree, const Ray& ray, LeafVisitor&& visit_lea
       }
       continue;
     }
-    if (!visit_leaf(node, t0, t1)) return;
+    if (n.triangle_count() != 0 && !visit_leaf(node)) return;
     if (sp == 0) return;
     --sp;
     node = stack[sp].node;
@@ -128,74 +81,47 @@ static void traverse(const KdTree& tree, const Ray& ray, LeafVisitor&& visit_lea
   }
 }
 
-RayHit KdTree::intersect(const Ray& ray) const {
-  RayHit best;
-  best.t = ray.tmax;
-  bool confirmed = false;
+}  // namespace
+
+RayHit intersect_single(const KdTree& tree, const Ray& ray) {
+  ClosestHitState state(ray);
   const WatertightRay wray(ray);
   traverse(
-      *this, ray,
-      [&](std::uint32_t node, float, float) {
-        const KdNode& n = nodes_[node];
-        const std::uint32_t leaf = leaf_of_node_[node];
-        const std::uint32_t end = n.first_triangle() + n.triangle_count();
-        for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
-          const std::uint32_t tri = indices_[i];
-          TriangleHit h;
-          if (!intersect_watertight(wray, triangles_[tri], ray.tmin, best.t, h)) continue;
-          const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
-          const bool same = h.t == best.t && tri == best.triangle;
-          if (!closer && !(same && !confirmed)) continue;
-          const Vec3f p = ray.org + ray.dir * h.t;
-          const bool here = inside_widened(leaves_[leaf].cell, p, confirm_tolerance_);
-          if (same && !here) continue;  // already recorded elsewhere; this leaf is no better
-          best.t = h.t;
-          best.u = h.u;
-          best.v = h.v;
-          best.triangle = tri;
-          best.leaf = leaf;
-          confirmed = here;
-        }
-        // No early exit here: leaf intervals overlap by the rounding allowance, so a later leaf
-        // may still hold a hit a few ulps closer; the traversal skips every node whose
-        // interval starts beyond the best hit.
+      tree, ray,
+      [&](std::uint32_t node) {
+        closest_hit_in_leaf(tree, ray, wray, node, state);
         return true;
       },
-      [&] { return best.t; });
-  if (!best.hit()) best.t = ray.tmax;
-  return best;
+      [&] { return state.best.t; });
+  if (!state.best.hit()) state.best.t = ray.tmax;
+  return state.best;
 }
 
-bool KdTree::occluded(const Ray& ray) const {
+bool occluded_single(const KdTree& tree, const Ray& ray) {
   bool blocked = false;
   const WatertightRay wray(ray);
   traverse(
-      *this, ray,
-      [&](std::uint32_t node, float, float) {
-        const KdNode& n = nodes_[node];
-        const std::uint32_t end = n.first_triangle() + n.triangle_count();
-        TriangleHit h;
-        for (std::uint32_t i = n.first_triangle(); i < end; ++i)
-          if (intersect_watertight(wray, triangles_[indices_[i]], ray.tmin, ray.tmax, h)) {
-            blocked = true;
-            return false;
-          }
-        return true;
+      tree, ray,
+      [&](std::uint32_t node) {
+        blocked = any_hit_in_leaf(tree, ray, wray, node);
+        return !blocked;
       },
       [&] { return ray.tmax; });
   return blocked;
 }
 
+}  // namespace kd_detail
+
+RayHit KdTree::intersect(const Ray& ray) const { return kd_detail::intersect_single(*this, ray); }
+
+bool KdTree::occluded(const Ray& ray) const { return kd_detail::occluded_single(*this, ray); }
+
 void KdTree::intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) hits[i] = intersect(rays[i]);
-  });
+  kd_detail::intersect_batch(*this, rays, hits);
 }
 
 void KdTree::occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) blocked[i] = occluded(rays[i]) ? 1 : 0;
-  });
+  kd_detail::occluded_batch(*this, rays, blocked);
 }
 
 }  // namespace lvbrt

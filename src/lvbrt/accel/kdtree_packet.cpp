@@ -1,0 +1,331 @@
+// Packet traversal of the kd-tree (after Wald's coherent ray packets): up to kPacketWidth rays
+// walk the tree together, one SIMD step per node for all of them. Each lane keeps its own
+// interval and activity mask and makes, with the same float operations in the same order, the
+// decision its ray makes in the single-ray traversal (kdtree_traverse.cpp), so each lane reaches
+// exactly the nodes that ray reaches. Leaves are tested per lane with the single-ray leaf code.
+// Any hit: the order of leaves does not change the answer. Closest hit: the order does (ties,
+// leaf confirmation), so a lane that wants both children in the other order than the packet's
+// leaves the packet and is traced alone.
+
+#include "lvbrt/accel/kdtree_packet.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <vector>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+#include "lvbrt/accel/kdtree_traverse_common.h"
+
+namespace lvbrt::kd_detail {
+namespace {
+
+constexpr int W = kPacketWidth;
+static_assert(W == 8, "the lane mask helpers assume 8 lanes");
+
+// GCC vector extensions: plain element-wise float operations (no FMA under -ffp-contract=off),
+// compiled to AVX/AVX-512 with -march=native and to pairs of SSE instructions without.
+using VFloat = float __attribute__((vector_size(4 * W)));
+using VMask = std::int32_t __attribute__((vector_size(4 * W)));  // lanes are 0 or -1
+
+VFloat splat(float s) { return VFloat{s, s, s, s, s, s, s, s}; }
+VFloat vabs(VFloat x) { return reinterpret_cast<VFloat>(reinterpret_cast<VMask>(x) & 0x7fffffff); }
+// std::max(a, b) and std::min(a, b) exactly, NaNs included.
+VFloat vmax(VFloat a, VFloat b) { return a < b ? b : a; }
+VFloat vmin(VFloat a, VFloat b) { return b < a ? b : a; }
+
+unsigned lane_bits(VMask m) {
+#if defined(__AVX__)
+  return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
+#else
+  unsigned bits = 0;
+  for (int i = 0; i < W; ++i) bits |= (m[i] != 0 ? 1u : 0u) << i;
+  return bits;
+#endif
+}
+bool any(VMask m) { return lane_bits(m) != 0; }
+
+// Calls f(lane) for every set bit.
+template <class F>
+void for_each_lane(unsigned bits, F&& f) {
+  while (bits) {
+    f(std::countr_zero(bits));
+    bits &= bits - 1;
+  }
+}
+
+struct PacketRays {
+  VFloat org[3], dir[3], inv[3];
+  VFloat t0, t1;  // root intervals
+  VMask valid;    // lanes whose ray enters the tree
+};
+
+PacketRays load_packet(const KdTree& tree, std::span<const Ray* const> rays) {
+  PacketRays p{};
+  for (int i = 0; i < W; ++i) {
+    p.valid[i] = 0;
+    p.t0[i] = 0;
+    p.t1[i] = 0;
+    // Unused lanes copy lane 0's ray so that their arithmetic stays tame; they are never active.
+    const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
+    const Vec3f inv = inverse_direction(ray);
+    for (int k = 0; k < 3; ++k) {
+      p.org[k][i] = ray.org[k];
+      p.dir[k][i] = ray.dir[k];
+      p.inv[k][i] = inv[k];
+    }
+    float t0, t1;
+    if (i < static_cast<int>(rays.size()) && root_interval(tree, ray, inv, t0, t1)) {
+      p.valid[i] = -1;
+      p.t0[i] = t0;
+      p.t1[i] = t1;
+    }
+  }
+  return p;
+}
+
+struct PacketEntry {
+  VFloat t0, t1;
+  VMask active;
+  std::uint32_t node;
+};
+
+// The packet walk. `leaves.far()` gives the lanes' current far bounds (closest hits so far),
+// `leaves.visit(node, active)` processes a non-empty leaf for the active lanes and returns the
+// lanes that are finished. With kKeepOrder, a lane that needs the children in the other order
+// than the packet takes is dropped; the returned mask names those lanes.
+template <bool kKeepOrder, class Leaves>
+VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
+  const KdNode* nodes = tree.nodes().data();
+  const VFloat zero = splat(0.0f);
+  const VFloat tolerance = splat(kTimeTolerance);
+  PacketEntry stack[kStackSize];
+  int sp = 0;
+  std::uint32_t node = 0;
+  VMask active = p.valid;
+  VFloat t0 = p.t0, t1 = p.t1;
+  VMask finished = VMask{} , dropped = VMask{};
+  while (true) {
+    // The single-ray walk skips a node whose interval starts beyond the closest hit.
+    active &= ~finished & ~(leaves.far() < t0);
+    const KdNode& n = nodes[node];
+    if (any(active) && !n.is_leaf()) {
+      const int axis = n.axis();
+      const VFloat split = splat(n.split());
+      const VFloat o = p.org[axis], d = p.dir[axis], inv = p.inv[axis];
+      const VMask below_first = (o < split) | ((o == split) & (d <= zero));
+      const VMask parallel = d == zero;
+      const VFloat t_split = (split - o) * inv;
+      const VFloat tol = tolerance * (vabs(t_split) + vmax(vabs(split), vabs(o)) * vabs(inv));
+      const VMask first_only = (t_split <= zero) | (t_split - tol > t1);
+      const VMask second_only = ~first_only & (t_split + tol < t0);
+      const VMask split_both = ~parallel & ~first_only & ~second_only;
+      // Parallel lanes: the first side, both with the whole interval when in the plane.
+      const VMask want_first = active & (parallel | ~second_only);
+      const VMask want_second = active & (parallel ? (o == split) : ~first_only);
+      const VFloat first_t1 = split_both ? vmin(t1, t_split + tol) : t1;
+      const VFloat second_t0 = split_both ? vmax(t0, t_split - tol) : t0;
+      VMask want_below = below_first ? want_first : want_second;
+      VMask want_above = below_first ? want_second : want_first;
+      const VFloat below_t0 = below_first ? t0 : second_t0, below_t1 = below_first ? first_t1 : t1;
+      const VFloat above_t0 = below_first ? second_t0 : t0, above_t1 = below_first ? t1 : first_t1;
+      // Order: that of the lanes that want both children (of all active lanes if none does).
+      const VMask both = want_first & want_second;
+      const unsigned both_bits = lane_bits(both), below_bits = lane_bits(below_first);
+      const unsigned voters = both_bits ? both_bits : lane_bits(active);
+      const bool below_goes_first = 2 * std::popcount(voters & below_bits) >= std::popcount(voters);
+      if (kKeepOrder) {
+        const VMask wrong_order = both & (below_goes_first ? ~below_first : below_first);
+        if (any(wrong_order)) {
+          dropped |= wrong_order;
+          finished |= wrong_order;
+          want_below &= ~wrong_order;
+          want_above &= ~wrong_order;
+        }
+      }
+      const std::uint32_t below = node + 1, above = n.above_child();
+      const bool go_below = any(want_below), go_above = any(want_above);
+      if (go_below && go_above) {
+        if (below_goes_first) {
+          stack[sp++] = {above_t0, above_t1, want_above, above};
+          node = below, active = want_below, t0 = below_t0, t1 = below_t1;
+        } else {
+          stack[sp++] = {below_t0, below_t1, want_below, below};
+          node = above, active = want_above, t0 = above_t0, t1 = above_t1;
+        }
+        continue;
+      }
+      if (go_below) {
+        node = below, active = want_below, t0 = below_t0, t1 = below_t1;
+        continue;
+      }
+      if (go_above) {
+        node = above, active = want_above, t0 = above_t0, t1 = above_t1;
+        continue;
+      }
+    } else if (any(active) && n.triangle_count() != 0) {
+      finished |= leaves.visit(node, lane_bits(active));
+    }
+    if (sp == 0) return dropped;
+    --sp;
+    node = stack[sp].node;
+    active = stack[sp].active;
+    t0 = stack[sp].t0;
+    t1 = stack[sp].t1;
+  }
+}
+
+struct AnyHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const std::array<WatertightRay, W>& wrays;
+  VFloat tmax;
+  VMask blocked{};
+
+  VFloat far() const { return tmax; }
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    VMask hit{};
+    for_each_lane(lanes, [&](int i) {
+      if (any_hit_in_leaf(tree, *rays[i], wrays[i], node)) hit[i] = -1;
+    });
+    blocked |= hit;
+    return hit;
+  }
+};
+
+struct ClosestHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const std::array<WatertightRay, W>& wrays;
+  std::array<ClosestHitState, W>& states;
+  VFloat best_t;
+
+  VFloat far() const { return best_t; }
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    for_each_lane(lanes, [&](int i) {
+      closest_hit_in_leaf(tree, *rays[i], wrays[i], node, states[i]);
+      best_t[i] = states[i].best.t;
+    });
+    return VMask{};
+  }
+};
+
+template <class T, std::size_t... I>
+std::array<T, W> make_lanes(std::span<const Ray* const> rays, std::index_sequence<I...>) {
+  return {T(*rays[I < rays.size() ? I : 0])...};
+}
+template <class T>
+std::array<T, W> make_lanes(std::span<const Ray* const> rays) {
+  return make_lanes<T>(rays, std::make_index_sequence<W>{});
+}
+
+}  // namespace
+
+void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
+  const PacketRays p = load_packet(tree, rays);
+  const std::array<WatertightRay, W> wrays = make_lanes<WatertightRay>(rays);
+  VFloat tmax = splat(0.0f);
+  for (std::size_t i = 0; i < rays.size(); ++i) tmax[i] = rays[i]->tmax;
+  AnyHitLeaves leaves{tree, rays, wrays, tmax};
+  traverse_packet<false>(tree, p, leaves);
+  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = leaves.blocked[i] != 0 ? 1 : 0;
+}
+
+void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits) {
+  const PacketRays p = load_packet(tree, rays);
+  const std::array<WatertightRay, W> wrays = make_lanes<WatertightRay>(rays);
+  std::array<ClosestHitState, W> states = make_lanes<ClosestHitState>(rays);
+  VFloat best_t = splat(0.0f);
+  for (int i = 0; i < W; ++i) best_t[i] = states[i].best.t;
+  ClosestHitLeaves leaves{tree, rays, wrays, states, best_t};
+  const unsigned dropped = lane_bits(traverse_packet<true>(tree, p, leaves));
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (dropped & (1u << i)) {
+      *hits[i] = intersect_single(tree, *rays[i]);
+      continue;
+    }
+    RayHit& best = states[i].best;
+    if (!best.hit()) best.t = rays[i]->tmax;
+    *hits[i] = best;
+  }
+}
+
+namespace {
+
+// Direction bin of a ray: octant and a coarse grid over the unit direction. Rays of one bin
+// are close enough in direction to share most of their walk.
+std::uint32_t direction_bin(const Ray& ray) {
+  const float len = std::sqrt(ray.dir.x * ray.dir.x + ray.dir.y * ray.dir.y + ray.dir.z * ray.dir.z);
+  if (!(len > 0.0f) || !std::isfinite(len)) return 0xffffffffu;  // never grouped
+  std::uint32_t bin = 0;
+  for (int k = 0; k < 3; ++k) {
+    const float c = ray.dir[k] / len;
+    const int q = std::clamp(static_cast<int>((c + 1.0f) * 16.0f), 0, 31);
+    bin = bin << 6 | (c < 0.0f ? 32u : 0u) | static_cast<std::uint32_t>(q);
+  }
+  return bin;
+}
+
+constexpr std::size_t kMinPacketRays = 4;  // smaller groups are cheaper one ray at a time
+constexpr std::size_t kChunk = 1024;
+
+// Sorts the chunk's rays by direction bin (stable, so image order survives within a bin) and
+// calls trace(group) for runs of up to W rays of one bin, single(i) for stragglers.
+template <class Packet, class Single>
+void for_each_group(std::span<const Ray> rays, std::size_t begin, std::size_t end, Packet&& packet, Single&& single) {
+  std::vector<std::uint64_t> keys(end - begin);
+  for (std::size_t i = begin; i < end; ++i) keys[i - begin] = std::uint64_t(direction_bin(rays[i])) << 32 | i;
+  std::sort(keys.begin(), keys.end());
+  std::size_t g = 0;
+  while (g < keys.size()) {
+    const std::uint32_t bin = static_cast<std::uint32_t>(keys[g] >> 32);
+    std::size_t e = g + 1;
+    while (e < keys.size() && e - g < W && static_cast<std::uint32_t>(keys[e] >> 32) == bin) ++e;
+    if (bin == 0xffffffffu || e - g < kMinPacketRays) {
+      for (std::size_t j = g; j < e; ++j) single(static_cast<std::size_t>(keys[j] & 0xffffffffu));
+    } else {
+      std::array<std::size_t, W> idx{};
+      for (std::size_t j = g; j < e; ++j) idx[j - g] = static_cast<std::size_t>(keys[j] & 0xffffffffu);
+      packet(std::span<const std::size_t>(idx.data(), e - g));
+    }
+    g = e;
+  }
+}
+
+}  // namespace
+
+void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk), [&](const auto& r) {
+    for_each_group(
+        rays, r.begin(), r.end(),
+        [&](std::span<const std::size_t> idx) {
+          std::array<const Ray*, W> group{};
+          std::array<RayHit*, W> out{};
+          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &hits[idx[j]];
+          intersect_packet(tree, std::span<const Ray* const>(group.data(), idx.size()), std::span<RayHit*>(out.data(), idx.size()));
+        },
+        [&](std::size_t i) { hits[i] = intersect_single(tree, rays[i]); });
+  });
+}
+
+void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk), [&](const auto& r) {
+    for_each_group(
+        rays, r.begin(), r.end(),
+        [&](std::span<const std::size_t> idx) {
+          std::array<const Ray*, W> group{};
+          std::array<std::uint8_t*, W> out{};
+          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &blocked[idx[j]];
+          occluded_packet(tree, std::span<const Ray* const>(group.data(), idx.size()),
+                          std::span<std::uint8_t*>(out.data(), idx.size()));
+        },
+        [&](std::size_t i) { blocked[i] = occluded_single(tree, rays[i]) ? 1 : 0; });
+  });
+}
+
+}  // namespace lvbrt::kd_detail

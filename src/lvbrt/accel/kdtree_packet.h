@@ -1,0 +1,24 @@
+#pragma once
+// Batch kd-tree queries: rays are grouped by direction into packets of kPacketWidth that
+// traverse the tree together (Wald's packet kd-tree traversal), every lane making exactly the
+// decisions its ray makes alone, so each result is identical to KdTree::intersect/occluded of
+// that ray. Incoherent groups are traced one ray at a time.
+
+#include <cstdint>
+#include <span>
+
+#include "lvbrt/accel/kdtree.h"
+
+namespace lvbrt::kd_detail {
+
+inline constexpr int kPacketWidth = 8;
+
+/// Results for the rays of one group (1 to kPacketWidth rays) traced as a packet.
+void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits);
+void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked);
+
+/// Parallel over the rays; groups coherent rays into packets.
+void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits);
+void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked);
+
+}  // namespace lvbrt::kd_detail

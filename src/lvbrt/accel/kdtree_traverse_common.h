@@ -1,0 +1,122 @@
+#pragma once
+// Internals shared by the scalar traversal (kdtree_traverse.cpp) and the packet traversal
+// (kdtree_packet.cpp). Both must make the same float operations in the same order, so the
+// root clip, the tolerances and the closest-hit leaf logic live here once.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "lvbrt/accel/kdtree.h"
+
+namespace lvbrt::kd_detail {
+
+inline constexpr int kStackSize = 64;  // depth_limit() caps depth at 60
+
+// Relative error allowed in computed plane-crossing times (about 8 float ulps).
+inline constexpr float kTimeTolerance = 1e-6f;
+
+// Clips [tmin, tmax] to the box; false when the ray misses it.
+inline bool clip_to_box(const Ray& ray, const Vec3f& inv_dir, const Aabbf& box, float& t0, float& t1) {
+  t0 = ray.tmin;
+  t1 = ray.tmax;
+  for (int k = 0; k < 3; ++k) {
+    if (ray.dir[k] == 0.0f) {
+      if (ray.org[k] < box.lo[k] || ray.org[k] > box.hi[k]) return false;
+      continue;
+    }
+    float a = (box.lo[k] - ray.org[k]) * inv_dir[k];
+    float b = (box.hi[k] - ray.org[k]) * inv_dir[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// Largest coordinate magnitude (box and origin) over |dir| per axis: the scale of the
+// absolute rounding error of slab times.
+inline float box_scale(const Aabbf& box, const Ray& ray, const Vec3f& inv_dir) {
+  float s = 0;
+  for (int k = 0; k < 3; ++k)
+    if (ray.dir[k] != 0.0f)
+      s = std::max(s, std::max({std::abs(box.lo[k]), std::abs(box.hi[k]), std::abs(ray.org[k])}) * std::abs(inv_dir[k]));
+  return s;
+}
+
+inline bool inside_widened(const Aabbf& box, const Vec3f& p, float tol) {
+  for (int k = 0; k < 3; ++k)
+    if (!(p[k] >= box.lo[k] - tol && p[k] <= box.hi[k] + tol)) return false;
+  return true;
+}
+
+inline Vec3f inverse_direction(const Ray& ray) { return {1.0f / ray.dir.x, 1.0f / ray.dir.y, 1.0f / ray.dir.z}; }
+
+// The ray's interval inside the tree's box, widened by the rounding allowance (flat scenes
+// give t0 == t1); false when the ray misses the tree.
+inline bool root_interval(const KdTree& tree, const Ray& ray, const Vec3f& inv_dir, float& t0, float& t1) {
+  if (tree.nodes().empty() || tree.bounds().empty()) return false;
+  if (!clip_to_box(ray, inv_dir, tree.bounds(), t0, t1)) return false;
+  const float slack = kTimeTolerance * (std::abs(t0) + std::abs(t1) + box_scale(tree.bounds(), ray, inv_dir));
+  t0 = std::max(ray.tmin, t0 - slack);
+  t1 += slack;
+  return true;
+}
+
+/// The closest hit so far and whether its leaf contains the hit point.
+struct ClosestHitState {
+  RayHit best;
+  bool confirmed = false;
+  explicit ClosestHitState(const Ray& ray) { best.t = ray.tmax; }
+};
+
+// Tests one leaf's triangles for the closest hit. Ties in t go to the lower triangle index;
+// the recorded leaf is the first visited leaf whose cell holds the hit point.
+inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node,
+                                ClosestHitState& state) {
+  const KdNode& n = tree.nodes()[node];
+  const std::uint32_t leaf = tree.leaf_id(node);
+  const std::uint32_t* indices = tree.triangle_indices().data();
+  const TriangleVertices* triangles = tree.triangles().data();
+  RayHit& best = state.best;
+  const std::uint32_t end = n.first_triangle() + n.triangle_count();
+  for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
+    const std::uint32_t tri = indices[i];
+    TriangleHit h;
+    if (!intersect_watertight(wray, triangles[tri], ray.tmin, best.t, h)) continue;
+    const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
+    const bool same = h.t == best.t && tri == best.triangle;
+    if (!closer && !(same && !state.confirmed)) continue;
+    const Vec3f p = ray.org + ray.dir * h.t;
+    const bool here = inside_widened(tree.leaves()[leaf].cell, p, tree.confirm_tolerance());
+    if (same && !here) continue;  // already recorded elsewhere; this leaf is no better
+    best.t = h.t;
+    best.u = h.u;
+    best.v = h.v;
+    best.triangle = tri;
+    best.leaf = leaf;
+    state.confirmed = here;
+  }
+  // No early exit here: leaf intervals overlap by the rounding allowance, so a later leaf may
+  // still hold a hit a few ulps closer; the traversal skips every node whose interval starts
+  // beyond the best hit.
+}
+
+// Whether any triangle of the leaf is hit on [tmin, tmax].
+inline bool any_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node) {
+  const KdNode& n = tree.nodes()[node];
+  const std::uint32_t* indices = tree.triangle_indices().data();
+  const TriangleVertices* triangles = tree.triangles().data();
+  const std::uint32_t end = n.first_triangle() + n.triangle_count();
+  TriangleHit h;
+  for (std::uint32_t i = n.first_triangle(); i < end; ++i)
+    if (intersect_watertight(wray, triangles[indices[i]], ray.tmin, ray.tmax, h)) return true;
+  return false;
+}
+
+/// Single-ray queries (kdtree_traverse.cpp); the packet code falls back on them.
+RayHit intersect_single(const KdTree& tree, const Ray& ray);
+bool occluded_single(const KdTree& tree, const Ray& ray);
+
+}  // namespace lvbrt::kd_detail
