@@ -180,41 +180,6 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
   }
 }
 
-struct AnyHitLeaves {
-  const KdTree& tree;
-  std::span<const Ray* const> rays;
-  const std::array<WatertightRay, W>& wrays;
-  VFloat tmax;
-  VMask blocked{};
-
-  VFloat far() const { return tmax; }
-  VMask visit(std::uint32_t node, unsigned lanes) {
-    VMask hit{};
-    for_each_lane(lanes, [&](int i) {
-      if (any_hit_in_leaf(tree, *rays[i], wrays[i], node)) hit[i] = -1;
-    });
-    blocked |= hit;
-    return hit;
-  }
-};
-
-struct ClosestHitLeaves {
-  const KdTree& tree;
-  std::span<const Ray* const> rays;
-  const std::array<WatertightRay, W>& wrays;
-  std::array<ClosestHitState, W>& states;
-  VFloat best_t;
-
-  VFloat far() const { return best_t; }
-  VMask visit(std::uint32_t node, unsigned lanes) {
-    for_each_lane(lanes, [&](int i) {
-      closest_hit_in_leaf(tree, *rays[i], wrays[i], node, states[i]);
-      best_t[i] = states[i].best.t;
-    });
-    return VMask{};
-  }
-};
-
 template <class T, std::size_t... I>
 std::array<T, W> make_lanes(std::span<const Ray* const> rays, std::index_sequence<I...>) {
   return {T(*rays[I < rays.size() ? I : 0])...};
@@ -224,25 +189,156 @@ std::array<T, W> make_lanes(std::span<const Ray* const> rays) {
   return make_lanes<T>(rays, std::make_index_sequence<W>{});
 }
 
+// The watertight test (triangle.h) of one triangle against all lanes: the same operations in
+// the same order, the per-ray axis permutation done by selects. Lanes whose edge functions are
+// exactly zero take the scalar function (its double-precision recomputation) instead.
+struct PacketWatertight {
+  VFloat org[3];
+  VMask kx, ky, kz;
+  VFloat sx, sy, sz;
+  VFloat tmin;
+  std::array<WatertightRay, W> scalar;
+
+  explicit PacketWatertight(std::span<const Ray* const> rays)
+      : scalar(make_lanes<WatertightRay>(rays)) {
+    for (int i = 0; i < W; ++i) {
+      const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
+      const WatertightRay& w = scalar[i];
+      for (int k = 0; k < 3; ++k) org[k][i] = w.org[k];
+      kx[i] = w.kx, ky[i] = w.ky, kz[i] = w.kz;
+      sx[i] = w.sx, sy[i] = w.sy, sz[i] = w.sz;
+      tmin[i] = ray.tmin;
+    }
+  }
+
+  static VFloat pick(const VFloat (&v)[3], VMask k) { return k == 0 ? v[0] : (k == 1 ? v[1] : v[2]); }
+
+  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v filled for them.
+  unsigned test(const TriangleVertices& tri, unsigned lanes, VFloat tmax, std::span<const Ray* const> rays, VFloat& t_out,
+                VFloat& u_out, VFloat& v_out) const {
+    const VFloat A[3] = {splat(tri.a.x) - org[0], splat(tri.a.y) - org[1], splat(tri.a.z) - org[2]};
+    const VFloat B[3] = {splat(tri.b.x) - org[0], splat(tri.b.y) - org[1], splat(tri.b.z) - org[2]};
+    const VFloat C[3] = {splat(tri.c.x) - org[0], splat(tri.c.y) - org[1], splat(tri.c.z) - org[2]};
+    const VFloat Akz = pick(A, kz), Bkz = pick(B, kz), Ckz = pick(C, kz);
+    const VFloat ax = pick(A, kx) - sx * Akz, ay = pick(A, ky) - sy * Akz;
+    const VFloat bx = pick(B, kx) - sx * Bkz, by = pick(B, ky) - sy * Bkz;
+    const VFloat cx = pick(C, kx) - sx * Ckz, cy = pick(C, ky) - sy * Ckz;
+    const VFloat u = cx * by - cy * bx;
+    const VFloat v = ax * cy - ay * cx;
+    const VFloat w = bx * ay - by * ax;
+    const VFloat zero = splat(0.0f);
+    const unsigned exact = lanes & lane_bits((u == zero) | (v == zero) | (w == zero));
+    const VMask outside = ((u < zero) | (v < zero) | (w < zero)) & ((u > zero) | (v > zero) | (w > zero));
+    const VFloat det = u + v + w;
+    const VFloat t_scaled = u * (sz * Akz) + v * (sz * Bkz) + w * (sz * Ckz);
+    const VFloat inv_det = splat(1.0f) / det;
+    const VFloat t = t_scaled * inv_det;
+    const VMask inside_interval = (t >= tmin) & (t <= tmax);
+    unsigned hits = lanes & ~exact & lane_bits(~outside & (det != zero) & inside_interval);
+    t_out = t;
+    u_out = v * inv_det;
+    v_out = w * inv_det;
+    for_each_lane(exact, [&](int i) {
+      TriangleHit h;
+      if (!intersect_watertight(scalar[i], tri, rays[i]->tmin, tmax[i], h)) return;
+      hits |= 1u << i;
+      t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v;
+    });
+    return hits;
+  }
+};
+
+struct AnyHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const PacketWatertight& wray;
+  VFloat tmax;
+  unsigned blocked = 0;
+
+  VFloat far() const { return tmax; }
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    const KdNode& n = tree.nodes()[node];
+    const std::uint32_t* indices = tree.triangle_indices().data();
+    const TriangleVertices* triangles = tree.triangles().data();
+    const std::uint32_t end = n.first_triangle() + n.triangle_count();
+    unsigned hit = 0;
+    VFloat t, u, v;
+    for (std::uint32_t i = n.first_triangle(); i < end && lanes; ++i) {
+      const unsigned h = wray.test(triangles[indices[i]], lanes, tmax, rays, t, u, v);
+      hit |= h;
+      lanes &= ~h;
+    }
+    blocked |= hit;
+    VMask m{};
+    for_each_lane(hit, [&](int i) { m[i] = -1; });
+    return m;
+  }
+};
+
+struct ClosestHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const PacketWatertight& wray;
+  std::array<ClosestHitState, W>& states;
+  VFloat best_t;
+
+  VFloat far() const { return best_t; }
+  // closest_hit_in_leaf for every lane, triangle by triangle across the lanes: each lane sees
+  // its triangles in the same order and with the same best-so-far as alone.
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    const KdNode& n = tree.nodes()[node];
+    const std::uint32_t leaf = tree.leaf_id(node);
+    const Aabbf& cell = tree.leaves()[leaf].cell;
+    const std::uint32_t* indices = tree.triangle_indices().data();
+    const TriangleVertices* triangles = tree.triangles().data();
+    const std::uint32_t end = n.first_triangle() + n.triangle_count();
+    VFloat t, u, v;
+    for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
+      const std::uint32_t tri = indices[i];
+      const unsigned hit = wray.test(triangles[tri], lanes, best_t, rays, t, u, v);
+      for_each_lane(hit, [&](int l) {
+        const Ray& ray = *rays[l];
+        ClosestHitState& state = states[l];
+        RayHit& best = state.best;
+        const TriangleHit h{t[l], u[l], v[l]};
+        const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
+        const bool same = h.t == best.t && tri == best.triangle;
+        if (!closer && !(same && !state.confirmed)) return;
+        const Vec3f p = ray.org + ray.dir * h.t;
+        const bool here = inside_widened(cell, p, tree.confirm_tolerance());
+        if (same && !here) return;
+        best.t = h.t;
+        best.u = h.u;
+        best.v = h.v;
+        best.triangle = tri;
+        best.leaf = leaf;
+        state.confirmed = here;
+        best_t[l] = h.t;
+      });
+    }
+    return VMask{};
+  }
+};
+
 }  // namespace
 
 void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
   const PacketRays p = load_packet(tree, rays);
-  const std::array<WatertightRay, W> wrays = make_lanes<WatertightRay>(rays);
+  const PacketWatertight wray(rays);
   VFloat tmax = splat(0.0f);
   for (std::size_t i = 0; i < rays.size(); ++i) tmax[i] = rays[i]->tmax;
-  AnyHitLeaves leaves{tree, rays, wrays, tmax};
+  AnyHitLeaves leaves{tree, rays, wray, tmax};
   traverse_packet<false>(tree, p, leaves);
-  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = leaves.blocked[i] != 0 ? 1 : 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = (leaves.blocked >> i) & 1u;
 }
 
 void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits) {
   const PacketRays p = load_packet(tree, rays);
-  const std::array<WatertightRay, W> wrays = make_lanes<WatertightRay>(rays);
+  const PacketWatertight wray(rays);
   std::array<ClosestHitState, W> states = make_lanes<ClosestHitState>(rays);
   VFloat best_t = splat(0.0f);
   for (int i = 0; i < W; ++i) best_t[i] = states[i].best.t;
-  ClosestHitLeaves leaves{tree, rays, wrays, states, best_t};
+  ClosestHitLeaves leaves{tree, rays, wray, states, best_t};
   const unsigned dropped = lane_bits(traverse_packet<true>(tree, p, leaves));
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (dropped & (1u << i)) {
