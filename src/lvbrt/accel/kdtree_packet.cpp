@@ -14,9 +14,10 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cstring>
 #include <vector>
 
-#if defined(__AVX__)
+#if defined(__AVX__) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -26,27 +27,45 @@ namespace lvbrt::kd_detail {
 namespace {
 
 constexpr int W = kPacketWidth;
-static_assert(W == 8, "the lane mask helpers assume 8 lanes");
+static_assert(W <= 32, "lane masks are 32-bit");
 
 // GCC vector extensions: plain element-wise float operations (no FMA under -ffp-contract=off),
 // compiled to AVX/AVX-512 with -march=native and to pairs of SSE instructions without.
 using VFloat = float __attribute__((vector_size(4 * W)));
 using VMask = std::int32_t __attribute__((vector_size(4 * W)));  // lanes are 0 or -1
 
-VFloat splat(float s) { return VFloat{s, s, s, s, s, s, s, s}; }
+VFloat splat(float s) {
+  VFloat v;
+  for (int i = 0; i < W; ++i) v[i] = s;
+  return v;
+}
 VFloat vabs(VFloat x) { return reinterpret_cast<VFloat>(reinterpret_cast<VMask>(x) & 0x7fffffff); }
 // std::max(a, b) and std::min(a, b) exactly, NaNs included.
 VFloat vmax(VFloat a, VFloat b) { return a < b ? b : a; }
 VFloat vmin(VFloat a, VFloat b) { return b < a ? b : a; }
 
 unsigned lane_bits(VMask m) {
+#if defined(__AVX512F__)
+  if constexpr (W == 16) {
+    __m512i all;
+    std::memcpy(&all, &m, sizeof all);
+    return _mm512_cmplt_epi32_mask(all, _mm512_setzero_si512());
+  }
+#endif
 #if defined(__AVX__)
-  return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(m)));
-#else
+  if constexpr (W % 8 == 0) {
+    unsigned bits = 0;
+    for (int h = 0; h < W / 8; ++h) {
+      __m256 half;
+      std::memcpy(&half, reinterpret_cast<const char*>(&m) + 32 * h, sizeof half);
+      bits |= static_cast<unsigned>(_mm256_movemask_ps(half)) << (8 * h);
+    }
+    return bits;
+  }
+#endif
   unsigned bits = 0;
   for (int i = 0; i < W; ++i) bits |= (m[i] != 0 ? 1u : 0u) << i;
   return bits;
-#endif
 }
 bool any(VMask m) { return lane_bits(m) != 0; }
 
