@@ -4,6 +4,7 @@
 #include <tbb/info.h>
 
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
@@ -28,6 +29,7 @@ struct BenchArgs {
   int repeats = 3;
   std::size_t random_rays = 1000000;
   bool json = false;
+  bool cpu_time = false;
   std::string dump;  // file for every query result (identity checks across versions)
 };
 
@@ -42,14 +44,23 @@ void dump_results(const std::string& path, std::span<const RayHit> camera, std::
   std::fclose(f);
 }
 
-// Best of `repeats` wall times of `work`, which traces `count` rays.
+// CPU seconds used by the whole process (all threads) so far.
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+// Best of `repeats` times of `work`, which traces `count` rays: wall time, or CPU time of the
+// process (steadier than wall time when other jobs share the cores).
 template <class Work>
-double best_mrays(int repeats, std::size_t count, Work&& work) {
+double best_mrays(int repeats, bool cpu_time, std::size_t count, Work&& work) {
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     Stopwatch clock;
+    const double cpu0 = process_cpu_seconds();
     work();
-    best = std::min(best, clock.seconds());
+    best = std::min(best, cpu_time ? process_cpu_seconds() - cpu0 : clock.seconds());
   }
   return count / best / 1e6;
 }
@@ -89,13 +100,13 @@ void run_accel(const BenchArgs& args) {
   std::vector<std::uint8_t> blocked(shadow.size());
   const auto closest = [&](const char* name, const std::vector<Ray>& rays) {
     std::span<RayHit> o(out.data(), rays.size());
-    rows.push_back({name, rays.size(), best_mrays(args.repeats, rays.size(), [&] { tree.intersect(rays, o); }),
-                    best_mrays(args.repeats, rays.size(), [&] { embree->intersect(rays, o); })});
+    rows.push_back({name, rays.size(), best_mrays(args.repeats, args.cpu_time, rays.size(), [&] { tree.intersect(rays, o); }),
+                    best_mrays(args.repeats, args.cpu_time, rays.size(), [&] { embree->intersect(rays, o); })});
   };
   closest("camera", camera);
   rows.push_back({"shadow", shadow.size(),
-                  best_mrays(args.repeats, shadow.size(), [&] { tree.occluded(shadow, blocked); }),
-                  best_mrays(args.repeats, shadow.size(), [&] { embree->occluded(shadow, blocked); })});
+                  best_mrays(args.repeats, args.cpu_time, shadow.size(), [&] { tree.occluded(shadow, blocked); }),
+                  best_mrays(args.repeats, args.cpu_time, shadow.size(), [&] { embree->occluded(shadow, blocked); })});
   closest("random", random);
 
   if (!args.dump.empty()) {
@@ -120,7 +131,8 @@ void run_accel(const BenchArgs& args) {
   std::printf("%-8s %12s %10.3f s %10.3f s %8.2f\n", "build", "", kd_build, embree_build, embree_build / kd_build);
   for (const Row& r : rows)
     std::printf("%-8s %12zu %6.2f Mray/s %6.2f Mray/s %8.2f\n", r.name, r.rays, r.ours, r.embree, r.ours / r.embree);
-  std::printf("ratio = kd-tree speed / Embree speed (best of %d runs each)\n", args.repeats);
+  std::printf("ratio = kd-tree speed / Embree speed (best of %d runs each, %s time)\n", args.repeats,
+              args.cpu_time ? "CPU" : "wall");
 }
 
 }  // namespace
@@ -136,6 +148,7 @@ void register_bench(CLI::App& app) {
   accel->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   accel->add_option("--random-rays", args->random_rays, "Number of random rays")->check(CLI::Range(1, 100000000))->capture_default_str();
   accel->add_flag("--json", args->json, "Print JSON on stdout");
+  accel->add_flag("--cpu-time", args->cpu_time, "Rays per CPU second of the process instead of per wall second (for busy machines)");
   accel->add_option("--dump", args->dump, "Write every kd-tree query result (camera hits, shadow flags, random hits) to this file");
   accel->callback([args] { run_accel(*args); });
 }

@@ -134,6 +134,8 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
     active &= ~finished & ~(leaves.far() < t0);
     const KdNode& n = nodes[node];
     if (any(active) && !n.is_leaf()) {
+      // The above child is far away in memory: fetch it while the decision is computed.
+      __builtin_prefetch(nodes + n.above_child());
       const int axis = n.axis();
       const VFloat split = splat(n.split());
       const VFloat o = p.org[axis], d = p.dir[axis], inv = p.inv[axis];
