@@ -62,9 +62,14 @@ class KdTree {
   /// Whether anything is hit on [ray.tmin, ray.tmax] (stops at the first hit).
   bool occluded(const Ray& ray) const;
 
-  /// Batch queries, parallel over rays.
+  /// Batch queries, parallel over rays. Coherent rays (similar directions, e.g. camera rays
+  /// in image order, shadow rays of neighbouring pixels to one light) are traced as packets;
+  /// every result is identical to the single-ray query's.
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
   void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const;
+  /// The same on the calling thread, for callers that are parallel already (one tile each).
+  void intersect_serial(std::span<const Ray> rays, std::span<RayHit> hits) const;
+  void occluded_serial(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const;
 
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<std::uint32_t>& triangle_indices() const { return indices_; }

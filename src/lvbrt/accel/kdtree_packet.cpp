@@ -128,12 +128,14 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
   std::uint32_t node = 0;
   VMask active = p.valid;
   VFloat t0 = p.t0, t1 = p.t1;
-  VMask finished = VMask{} , dropped = VMask{};
+  VMask finished{}, dropped{};
+  if (!any(active)) return dropped;  // also an empty tree
   while (true) {
     // The single-ray walk skips a node whose interval starts beyond the closest hit.
     active &= ~finished & ~(leaves.far() < t0);
+    const bool live = any(active);
     const KdNode& n = nodes[node];
-    if (any(active) && !n.is_leaf()) {
+    if (live && !n.is_leaf()) {
       // The above child is far away in memory: fetch it while the decision is computed.
       __builtin_prefetch(nodes + n.above_child());
       const int axis = n.axis();
@@ -189,7 +191,7 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
         node = above, active = want_above, t0 = above_t0, t1 = above_t1;
         continue;
       }
-    } else if (any(active) && n.triangle_count() != 0) {
+    } else if (live && n.triangle_count() != 0) {
       finished |= leaves.visit(node, lane_bits(active));
     }
     if (sp == 0) return dropped;
@@ -414,12 +416,12 @@ void for_each_group(std::span<const Ray> rays, std::size_t begin, std::size_t en
   }
 }
 
-}  // namespace
-
-void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk), [&](const auto& r) {
+// Groups rays [begin, end) in chunks of kChunk into packets and traces them on this thread.
+void intersect_range(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits, std::size_t begin,
+                     std::size_t end) {
+  for (std::size_t c = begin; c < end; c += kChunk)
     for_each_group(
-        rays, r.begin(), r.end(),
+        rays, c, std::min(end, c + kChunk),
         [&](std::span<const std::size_t> idx) {
           std::array<const Ray*, W> group{};
           std::array<RayHit*, W> out{};
@@ -427,13 +429,13 @@ void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<Ra
           intersect_packet(tree, std::span<const Ray* const>(group.data(), idx.size()), std::span<RayHit*>(out.data(), idx.size()));
         },
         [&](std::size_t i) { hits[i] = intersect_single(tree, rays[i]); });
-  });
 }
 
-void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk), [&](const auto& r) {
+void occluded_range(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked, std::size_t begin,
+                    std::size_t end) {
+  for (std::size_t c = begin; c < end; c += kChunk)
     for_each_group(
-        rays, r.begin(), r.end(),
+        rays, c, std::min(end, c + kChunk),
         [&](std::span<const std::size_t> idx) {
           std::array<const Ray*, W> group{};
           std::array<std::uint8_t*, W> out{};
@@ -442,7 +444,26 @@ void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std
                           std::span<std::uint8_t*>(out.data(), idx.size()));
         },
         [&](std::size_t i) { blocked[i] = occluded_single(tree, rays[i]) ? 1 : 0; });
-  });
+}
+
+}  // namespace
+
+void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk),
+                    [&](const auto& r) { intersect_range(tree, rays, hits, r.begin(), r.end()); });
+}
+
+void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk),
+                    [&](const auto& r) { occluded_range(tree, rays, blocked, r.begin(), r.end()); });
+}
+
+void intersect_serial(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
+  intersect_range(tree, rays, hits, 0, rays.size());
+}
+
+void occluded_serial(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+  occluded_range(tree, rays, blocked, 0, rays.size());
 }
 
 }  // namespace lvbrt::kd_detail

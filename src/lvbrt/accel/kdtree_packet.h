@@ -20,5 +20,8 @@ void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::
 /// Parallel over the rays; groups coherent rays into packets.
 void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits);
 void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked);
+/// The same on the calling thread.
+void intersect_serial(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits);
+void occluded_serial(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked);
 
 }  // namespace lvbrt::kd_detail

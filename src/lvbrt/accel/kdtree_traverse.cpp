@@ -124,4 +124,12 @@ void KdTree::occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked
   kd_detail::occluded_batch(*this, rays, blocked);
 }
 
+void KdTree::intersect_serial(std::span<const Ray> rays, std::span<RayHit> hits) const {
+  kd_detail::intersect_serial(*this, rays, hits);
+}
+
+void KdTree::occluded_serial(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
+  kd_detail::occluded_serial(*this, rays, blocked);
+}
+
 }  // namespace lvbrt

@@ -4,6 +4,8 @@
 // per render (renderer.h).
 
 #include <concepts>
+#include <cstdint>
+#include <span>
 
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
@@ -27,6 +29,10 @@ class KdTreeEngine {
   explicit KdTreeEngine(const KdTree& tree) : tree_(&tree) {}
   RayHit intersect(const Ray& ray) const { return tree_->intersect(ray); }
   bool occluded(const Ray& ray) const { return tree_->occluded(ray); }
+  /// Many rays on the calling thread: coherent ones (a tile's primary rays in image order, its
+  /// shadow rays to one light) go as packets; each result equals the single-ray call's.
+  void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const { tree_->intersect_serial(rays, hits); }
+  void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const { tree_->occluded_serial(rays, blocked); }
   const KdTree& tree() const { return *tree_; }
 
  private:
@@ -40,6 +46,13 @@ class EmbreeEngine {
   explicit EmbreeEngine(const EmbreeScene& scene) : scene_(&scene) {}
   RayHit intersect(const Ray& ray) const { return scene_->intersect(ray); }
   bool occluded(const Ray& ray) const { return scene_->occluded(ray); }
+  /// Many rays on the calling thread, one at a time (the same interface as KdTreeEngine's).
+  void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
+    for (std::size_t i = 0; i < rays.size(); ++i) hits[i] = scene_->intersect(rays[i]);
+  }
+  void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
+    for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = scene_->occluded(rays[i]) ? 1 : 0;
+  }
 
  private:
   const EmbreeScene* scene_;
