@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <tbb/parallel_for.h>
 
 #include <cstdio>
 #include <ctime>
@@ -30,6 +31,7 @@ struct BenchArgs {
   std::size_t random_rays = 1000000;
   bool json = false;
   bool cpu_time = false;
+  bool single_ray = false;  // kd-tree side one ray at a time (no packets), as the per-ray API
   std::string dump;  // file for every query result (identity checks across versions)
 };
 
@@ -98,21 +100,34 @@ void run_accel(const BenchArgs& args) {
   std::vector<Row> rows;
   std::vector<RayHit> out(std::max(camera.size(), random.size()));
   std::vector<std::uint8_t> blocked(shadow.size());
+  // The kd-tree's batch queries (packets), or with --single-ray its per-ray queries in parallel.
+  const auto kd_intersect = [&](std::span<const Ray> rays, std::span<RayHit> o) {
+    if (!args.single_ray) return tree.intersect(rays, o);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) o[i] = tree.intersect(rays[i]);
+    });
+  };
+  const auto kd_occluded = [&](std::span<const Ray> rays, std::span<std::uint8_t> o) {
+    if (!args.single_ray) return tree.occluded(rays, o);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), 256), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) o[i] = tree.occluded(rays[i]) ? 1 : 0;
+    });
+  };
   const auto closest = [&](const char* name, const std::vector<Ray>& rays) {
     std::span<RayHit> o(out.data(), rays.size());
-    rows.push_back({name, rays.size(), best_mrays(args.repeats, args.cpu_time, rays.size(), [&] { tree.intersect(rays, o); }),
+    rows.push_back({name, rays.size(), best_mrays(args.repeats, args.cpu_time, rays.size(), [&] { kd_intersect(rays, o); }),
                     best_mrays(args.repeats, args.cpu_time, rays.size(), [&] { embree->intersect(rays, o); })});
   };
   closest("camera", camera);
   rows.push_back({"shadow", shadow.size(),
-                  best_mrays(args.repeats, args.cpu_time, shadow.size(), [&] { tree.occluded(shadow, blocked); }),
+                  best_mrays(args.repeats, args.cpu_time, shadow.size(), [&] { kd_occluded(shadow, blocked); }),
                   best_mrays(args.repeats, args.cpu_time, shadow.size(), [&] { embree->occluded(shadow, blocked); })});
   closest("random", random);
 
   if (!args.dump.empty()) {
     std::vector<RayHit> random_hits(random.size());
-    tree.intersect(random, random_hits);
-    tree.occluded(shadow, blocked);
+    kd_intersect(random, random_hits);
+    kd_occluded(shadow, blocked);
     dump_results(args.dump, hits, blocked, random_hits);
   }
 
@@ -148,6 +163,7 @@ void register_bench(CLI::App& app) {
   accel->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   accel->add_option("--random-rays", args->random_rays, "Number of random rays")->check(CLI::Range(1, 100000000))->capture_default_str();
   accel->add_flag("--json", args->json, "Print JSON on stdout");
+  accel->add_flag("--single-ray", args->single_ray, "kd-tree: trace one ray at a time (the per-ray API) instead of the batch packets");
   accel->add_flag("--cpu-time", args->cpu_time, "Rays per CPU second of the process instead of per wall second (for busy machines)");
   accel->add_option("--dump", args->dump, "Write every kd-tree query result (camera hits, shadow flags, random hits) to this file");
   accel->callback([args] { run_accel(*args); });
