@@ -7,6 +7,10 @@
 // leaf confirmation), so a lane that wants both children in the other order than the packet's
 // leaves the packet and is traced alone.
 
+// Without AVX, GCC warns that 32-byte vector arguments have another ABI; every function
+// passing them has internal linkage here, so no ABI is crossed.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 #include "lvbrt/accel/kdtree_packet.h"
 
 #include <tbb/parallel_for.h>
