@@ -1,0 +1,473 @@
+// Packet traversal of the kd-tree (after Wald's coherent ray packets): up to kPacketWidth rays
+// walk the tree together, one SIMD step per node for all of them. Each lane keeps its own
+// interval and activity mask and makes, with the same float operations in the same order, the
+// decision its ray makes in the single-ray traversal (kdtree_traverse.cpp), so each lane reaches
+// exactly the nodes that ray reaches. Leaves are tested per lane with the single-ray leaf code.
+// Any hit: the order of leaves does not change the answer. Closest hit: the order does (ties,
+// leaf confirmation), so a lane that wants both children in the other order than the packet's
+// leaves the packet and is traced alone.
+
+// Without AVX, GCC warns that 32-byte vector arguments have another ABI; every function
+// passing them has internal linkage here, so no ABI is crossed.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+#include "lvbrt/accel/kdtree_packet.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstring>
+#include <vector>
+
+#if defined(__AVX__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+#include "lvbrt/accel/kdtree_traverse_common.h"
+
+namespace lvbrt::kd_detail {
+namespace {
+
+constexpr int W = kPacketWidth;
+static_assert(W <= 32, "lane masks are 32-bit");
+
+// GCC vector extensions: plain element-wise float operations (no FMA under -ffp-contract=off),
+// compiled to AVX/AVX-512 with -march=native and to pairs of SSE instructions without.
+using VFloat = float __attribute__((vector_size(4 * W)));
+using VMask = std::int32_t __attribute__((vector_size(4 * W)));  // lanes are 0 or -1
+
+VFloat splat(float s) {
+  VFloat v;
+  for (int i = 0; i < W; ++i) v[i] = s;
+  return v;
+}
+VFloat vabs(VFloat x) { return reinterpret_cast<VFloat>(reinterpret_cast<VMask>(x) & 0x7fffffff); }
+// std::max(a, b) and std::min(a, b) exactly, NaNs included.
+VFloat vmax(VFloat a, VFloat b) { return a < b ? b : a; }
+VFloat vmin(VFloat a, VFloat b) { return b < a ? b : a; }
+
+unsigned lane_bits(VMask m) {
+#if defined(__AVX512F__)
+  if constexpr (W == 16) {
+    __m512i all;
+    std::memcpy(&all, &m, sizeof all);
+    return _mm512_cmplt_epi32_mask(all, _mm512_setzero_si512());
+  }
+#endif
+#if defined(__AVX__)
+  if constexpr (W % 8 == 0) {
+    unsigned bits = 0;
+    for (int h = 0; h < W / 8; ++h) {
+      __m256 half;
+      std::memcpy(&half, reinterpret_cast<const char*>(&m) + 32 * h, sizeof half);
+      bits |= static_cast<unsigned>(_mm256_movemask_ps(half)) << (8 * h);
+    }
+    return bits;
+  }
+#endif
+  unsigned bits = 0;
+  for (int i = 0; i < W; ++i) bits |= (m[i] != 0 ? 1u : 0u) << i;
+  return bits;
+}
+bool any(VMask m) { return lane_bits(m) != 0; }
+
+// Calls f(lane) for every set bit.
+template <class F>
+void for_each_lane(unsigned bits, F&& f) {
+  while (bits) {
+    f(std::countr_zero(bits));
+    bits &= bits - 1;
+  }
+}
+
+struct PacketRays {
+  VFloat org[3], dir[3], inv[3];
+  VFloat t0, t1;  // root intervals
+  VMask valid;    // lanes whose ray enters the tree
+};
+
+PacketRays load_packet(const KdTree& tree, std::span<const Ray* const> rays) {
+  PacketRays p{};
+  for (int i = 0; i < W; ++i) {
+    p.valid[i] = 0;
+    p.t0[i] = 0;
+    p.t1[i] = 0;
+    // Unused lanes copy lane 0's ray so that their arithmetic stays tame; they are never active.
+    const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
+    const Vec3f inv = inverse_direction(ray);
+    for (int k = 0; k < 3; ++k) {
+      p.org[k][i] = ray.org[k];
+      p.dir[k][i] = ray.dir[k];
+      p.inv[k][i] = inv[k];
+    }
+    float t0, t1;
+    if (i < static_cast<int>(rays.size()) && root_interval(tree, ray, inv, t0, t1)) {
+      p.valid[i] = -1;
+      p.t0[i] = t0;
+      p.t1[i] = t1;
+    }
+  }
+  return p;
+}
+
+struct PacketEntry {
+  VFloat t0, t1;
+  VMask active;
+  std::uint32_t node;
+};
+
+// The packet walk. `leaves.far()` gives the lanes' current far bounds (closest hits so far),
+// `leaves.visit(node, active)` processes a non-empty leaf for the active lanes and returns the
+// lanes that are finished. With kKeepOrder, a lane that needs the children in the other order
+// than the packet takes is dropped; the returned mask names those lanes.
+template <bool kKeepOrder, class Leaves>
+VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
+  const KdNode* nodes = tree.nodes().data();
+  const VFloat zero = splat(0.0f);
+  const VFloat tolerance = splat(kTimeTolerance);
+  PacketEntry stack[kStackSize];
+  int sp = 0;
+  std::uint32_t node = 0;
+  VMask active = p.valid;
+  VFloat t0 = p.t0, t1 = p.t1;
+  VMask finished{}, dropped{};
+  if (!any(active)) return dropped;  // also an empty tree
+  while (true) {
+    // The single-ray walk skips a node whose interval starts beyond the closest hit.
+    active &= ~finished & ~(leaves.far() < t0);
+    const bool live = any(active);
+    const KdNode& n = nodes[node];
+    if (live && !n.is_leaf()) {
+      // The above child is far away in memory: fetch it while the decision is computed.
+      __builtin_prefetch(nodes + n.above_child());
+      const int axis = n.axis();
+      const VFloat split = splat(n.split());
+      const VFloat o = p.org[axis], d = p.dir[axis], inv = p.inv[axis];
+      const VMask below_first = (o < split) | ((o == split) & (d <= zero));
+      const VMask parallel = d == zero;
+      const VFloat t_split = (split - o) * inv;
+      const VFloat tol = tolerance * (vabs(t_split) + vmax(vabs(split), vabs(o)) * vabs(inv));
+      const VMask first_only = (t_split <= zero) | (t_split - tol > t1);
+      const VMask second_only = ~first_only & (t_split + tol < t0);
+      const VMask split_both = ~parallel & ~first_only & ~second_only;
+      // Parallel lanes: the first side, both with the whole interval when in the plane.
+      const VMask want_first = active & (parallel | ~second_only);
+      const VMask want_second = active & (parallel ? (o == split) : ~first_only);
+      const VFloat first_t1 = split_both ? vmin(t1, t_split + tol) : t1;
+      const VFloat second_t0 = split_both ? vmax(t0, t_split - tol) : t0;
+      VMask want_below = below_first ? want_first : want_second;
+      VMask want_above = below_first ? want_second : want_first;
+      const VFloat below_t0 = below_first ? t0 : second_t0, below_t1 = below_first ? first_t1 : t1;
+      const VFloat above_t0 = below_first ? second_t0 : t0, above_t1 = below_first ? t1 : first_t1;
+      // Order: that of the lanes that want both children (of all active lanes if none does).
+      const VMask both = want_first & want_second;
+      const unsigned both_bits = lane_bits(both), below_bits = lane_bits(below_first);
+      const unsigned voters = both_bits ? both_bits : lane_bits(active);
+      const bool below_goes_first = 2 * std::popcount(voters & below_bits) >= std::popcount(voters);
+      if (kKeepOrder) {
+        const VMask wrong_order = both & (below_goes_first ? ~below_first : below_first);
+        if (any(wrong_order)) {
+          dropped |= wrong_order;
+          finished |= wrong_order;
+          want_below &= ~wrong_order;
+          want_above &= ~wrong_order;
+        }
+      }
+      const std::uint32_t below = node + 1, above = n.above_child();
+      const bool go_below = any(want_below), go_above = any(want_above);
+      if (go_below && go_above) {
+        if (below_goes_first) {
+          stack[sp++] = {above_t0, above_t1, want_above, above};
+          node = below, active = want_below, t0 = below_t0, t1 = below_t1;
+        } else {
+          stack[sp++] = {below_t0, below_t1, want_below, below};
+          node = above, active = want_above, t0 = above_t0, t1 = above_t1;
+        }
+        continue;
+      }
+      if (go_below) {
+        node = below, active = want_below, t0 = below_t0, t1 = below_t1;
+        continue;
+      }
+      if (go_above) {
+        node = above, active = want_above, t0 = above_t0, t1 = above_t1;
+        continue;
+      }
+    } else if (live && n.triangle_count() != 0) {
+      finished |= leaves.visit(node, lane_bits(active));
+    }
+    if (sp == 0) return dropped;
+    --sp;
+    node = stack[sp].node;
+    active = stack[sp].active;
+    t0 = stack[sp].t0;
+    t1 = stack[sp].t1;
+  }
+}
+
+template <class T, std::size_t... I>
+std::array<T, W> make_lanes(std::span<const Ray* const> rays, std::index_sequence<I...>) {
+  return {T(*rays[I < rays.size() ? I : 0])...};
+}
+template <class T>
+std::array<T, W> make_lanes(std::span<const Ray* const> rays) {
+  return make_lanes<T>(rays, std::make_index_sequence<W>{});
+}
+
+// The watertight test (triangle.h) of one triangle against all lanes: the same operations in
+// the same order, the per-ray axis permutation done by selects. Lanes whose edge functions are
+// exactly zero take the scalar function (its double-precision recomputation) instead.
+struct PacketWatertight {
+  VFloat org[3];
+  VMask kx, ky, kz;
+  VFloat sx, sy, sz;
+  VFloat tmin;
+  std::array<WatertightRay, W> scalar;
+
+  explicit PacketWatertight(std::span<const Ray* const> rays)
+      : scalar(make_lanes<WatertightRay>(rays)) {
+    for (int i = 0; i < W; ++i) {
+      const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
+      const WatertightRay& w = scalar[i];
+      for (int k = 0; k < 3; ++k) org[k][i] = w.org[k];
+      kx[i] = w.kx, ky[i] = w.ky, kz[i] = w.kz;
+      sx[i] = w.sx, sy[i] = w.sy, sz[i] = w.sz;
+      tmin[i] = ray.tmin;
+    }
+  }
+
+  static VFloat pick(const VFloat (&v)[3], VMask k) { return k == 0 ? v[0] : (k == 1 ? v[1] : v[2]); }
+
+  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v filled for them.
+  unsigned test(const TriangleVertices& tri, unsigned lanes, VFloat tmax, std::span<const Ray* const> rays, VFloat& t_out,
+                VFloat& u_out, VFloat& v_out) const {
+    const VFloat A[3] = {splat(tri.a.x) - org[0], splat(tri.a.y) - org[1], splat(tri.a.z) - org[2]};
+    const VFloat B[3] = {splat(tri.b.x) - org[0], splat(tri.b.y) - org[1], splat(tri.b.z) - org[2]};
+    const VFloat C[3] = {splat(tri.c.x) - org[0], splat(tri.c.y) - org[1], splat(tri.c.z) - org[2]};
+    const VFloat Akz = pick(A, kz), Bkz = pick(B, kz), Ckz = pick(C, kz);
+    const VFloat ax = pick(A, kx) - sx * Akz, ay = pick(A, ky) - sy * Akz;
+    const VFloat bx = pick(B, kx) - sx * Bkz, by = pick(B, ky) - sy * Bkz;
+    const VFloat cx = pick(C, kx) - sx * Ckz, cy = pick(C, ky) - sy * Ckz;
+    const VFloat u = cx * by - cy * bx;
+    const VFloat v = ax * cy - ay * cx;
+    const VFloat w = bx * ay - by * ax;
+    const VFloat zero = splat(0.0f);
+    const unsigned exact = lanes & lane_bits((u == zero) | (v == zero) | (w == zero));
+    const VMask outside = ((u < zero) | (v < zero) | (w < zero)) & ((u > zero) | (v > zero) | (w > zero));
+    const VFloat det = u + v + w;
+    const VFloat t_scaled = u * (sz * Akz) + v * (sz * Bkz) + w * (sz * Ckz);
+    const VFloat inv_det = splat(1.0f) / det;
+    const VFloat t = t_scaled * inv_det;
+    const VMask inside_interval = (t >= tmin) & (t <= tmax);
+    unsigned hits = lanes & ~exact & lane_bits(~outside & (det != zero) & inside_interval);
+    t_out = t;
+    u_out = v * inv_det;
+    v_out = w * inv_det;
+    for_each_lane(exact, [&](int i) {
+      TriangleHit h;
+      if (!intersect_watertight(scalar[i], tri, rays[i]->tmin, tmax[i], h)) return;
+      hits |= 1u << i;
+      t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v;
+    });
+    return hits;
+  }
+};
+
+struct AnyHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const PacketWatertight& wray;
+  VFloat tmax;
+  unsigned blocked = 0;
+
+  VFloat far() const { return tmax; }
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    const KdNode& n = tree.nodes()[node];
+    const std::uint32_t* indices = tree.triangle_indices().data();
+    const TriangleVertices* triangles = tree.triangles().data();
+    const std::uint32_t end = n.first_triangle() + n.triangle_count();
+    unsigned hit = 0;
+    VFloat t, u, v;
+    for (std::uint32_t i = n.first_triangle(); i < end && lanes; ++i) {
+      const unsigned h = wray.test(triangles[indices[i]], lanes, tmax, rays, t, u, v);
+      hit |= h;
+      lanes &= ~h;
+    }
+    blocked |= hit;
+    VMask m{};
+    for_each_lane(hit, [&](int i) { m[i] = -1; });
+    return m;
+  }
+};
+
+struct ClosestHitLeaves {
+  const KdTree& tree;
+  std::span<const Ray* const> rays;
+  const PacketWatertight& wray;
+  std::array<ClosestHitState, W>& states;
+  VFloat best_t;
+
+  VFloat far() const { return best_t; }
+  // closest_hit_in_leaf for every lane, triangle by triangle across the lanes: each lane sees
+  // its triangles in the same order and with the same best-so-far as alone.
+  VMask visit(std::uint32_t node, unsigned lanes) {
+    const KdNode& n = tree.nodes()[node];
+    const std::uint32_t leaf = tree.leaf_id(node);
+    const Aabbf& cell = tree.leaves()[leaf].cell;
+    const std::uint32_t* indices = tree.triangle_indices().data();
+    const TriangleVertices* triangles = tree.triangles().data();
+    const std::uint32_t end = n.first_triangle() + n.triangle_count();
+    VFloat t, u, v;
+    for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
+      const std::uint32_t tri = indices[i];
+      const unsigned hit = wray.test(triangles[tri], lanes, best_t, rays, t, u, v);
+      for_each_lane(hit, [&](int l) {
+        const Ray& ray = *rays[l];
+        ClosestHitState& state = states[l];
+        RayHit& best = state.best;
+        const TriangleHit h{t[l], u[l], v[l]};
+        const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
+        const bool same = h.t == best.t && tri == best.triangle;
+        if (!closer && !(same && !state.confirmed)) return;
+        const Vec3f p = ray.org + ray.dir * h.t;
+        const bool here = inside_widened(cell, p, tree.confirm_tolerance());
+        if (same && !here) return;
+        best.t = h.t;
+        best.u = h.u;
+        best.v = h.v;
+        best.triangle = tri;
+        best.leaf = leaf;
+        state.confirmed = here;
+        best_t[l] = h.t;
+      });
+    }
+    return VMask{};
+  }
+};
+
+}  // namespace
+
+void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
+  const PacketRays p = load_packet(tree, rays);
+  const PacketWatertight wray(rays);
+  VFloat tmax = splat(0.0f);
+  for (std::size_t i = 0; i < rays.size(); ++i) tmax[i] = rays[i]->tmax;
+  AnyHitLeaves leaves{tree, rays, wray, tmax};
+  traverse_packet<false>(tree, p, leaves);
+  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = (leaves.blocked >> i) & 1u;
+}
+
+void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits) {
+  const PacketRays p = load_packet(tree, rays);
+  const PacketWatertight wray(rays);
+  std::array<ClosestHitState, W> states = make_lanes<ClosestHitState>(rays);
+  VFloat best_t = splat(0.0f);
+  for (int i = 0; i < W; ++i) best_t[i] = states[i].best.t;
+  ClosestHitLeaves leaves{tree, rays, wray, states, best_t};
+  const unsigned dropped = lane_bits(traverse_packet<true>(tree, p, leaves));
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (dropped & (1u << i)) {
+      *hits[i] = intersect_single(tree, *rays[i]);
+      continue;
+    }
+    RayHit& best = states[i].best;
+    if (!best.hit()) best.t = rays[i]->tmax;
+    *hits[i] = best;
+  }
+}
+
+namespace {
+
+// Direction bin of a ray: octant and a coarse grid over the unit direction. Rays of one bin
+// are close enough in direction to share most of their walk.
+std::uint32_t direction_bin(const Ray& ray) {
+  const float len = std::sqrt(ray.dir.x * ray.dir.x + ray.dir.y * ray.dir.y + ray.dir.z * ray.dir.z);
+  if (!(len > 0.0f) || !std::isfinite(len)) return 0xffffffffu;  // never grouped
+  std::uint32_t bin = 0;
+  for (int k = 0; k < 3; ++k) {
+    const float c = ray.dir[k] / len;
+    const int q = std::clamp(static_cast<int>((c + 1.0f) * 16.0f), 0, 31);
+    bin = bin << 6 | (c < 0.0f ? 32u : 0u) | static_cast<std::uint32_t>(q);
+  }
+  return bin;
+}
+
+constexpr std::size_t kMinPacketRays = 4;  // smaller groups are cheaper one ray at a time
+constexpr std::size_t kChunk = 1024;
+
+// Sorts the chunk's rays by direction bin (stable, so image order survives within a bin) and
+// calls trace(group) for runs of up to W rays of one bin, single(i) for stragglers.
+template <class Packet, class Single>
+void for_each_group(std::span<const Ray> rays, std::size_t begin, std::size_t end, Packet&& packet, Single&& single) {
+  std::vector<std::uint64_t> keys(end - begin);
+  for (std::size_t i = begin; i < end; ++i) keys[i - begin] = std::uint64_t(direction_bin(rays[i])) << 32 | i;
+  std::sort(keys.begin(), keys.end());
+  std::size_t g = 0;
+  while (g < keys.size()) {
+    const std::uint32_t bin = static_cast<std::uint32_t>(keys[g] >> 32);
+    std::size_t e = g + 1;
+    while (e < keys.size() && e - g < W && static_cast<std::uint32_t>(keys[e] >> 32) == bin) ++e;
+    if (bin == 0xffffffffu || e - g < kMinPacketRays) {
+      for (std::size_t j = g; j < e; ++j) single(static_cast<std::size_t>(keys[j] & 0xffffffffu));
+    } else {
+      std::array<std::size_t, W> idx{};
+      for (std::size_t j = g; j < e; ++j) idx[j - g] = static_cast<std::size_t>(keys[j] & 0xffffffffu);
+      packet(std::span<const std::size_t>(idx.data(), e - g));
+    }
+    g = e;
+  }
+}
+
+// Groups rays [begin, end) in chunks of kChunk into packets and traces them on this thread.
+void intersect_range(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits, std::size_t begin,
+                     std::size_t end) {
+  for (std::size_t c = begin; c < end; c += kChunk)
+    for_each_group(
+        rays, c, std::min(end, c + kChunk),
+        [&](std::span<const std::size_t> idx) {
+          std::array<const Ray*, W> group{};
+          std::array<RayHit*, W> out{};
+          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &hits[idx[j]];
+          intersect_packet(tree, std::span<const Ray* const>(group.data(), idx.size()), std::span<RayHit*>(out.data(), idx.size()));
+        },
+        [&](std::size_t i) { hits[i] = intersect_single(tree, rays[i]); });
+}
+
+void occluded_range(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked, std::size_t begin,
+                    std::size_t end) {
+  for (std::size_t c = begin; c < end; c += kChunk)
+    for_each_group(
+        rays, c, std::min(end, c + kChunk),
+        [&](std::span<const std::size_t> idx) {
+          std::array<const Ray*, W> group{};
+          std::array<std::uint8_t*, W> out{};
+          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &blocked[idx[j]];
+          occluded_packet(tree, std::span<const Ray* const>(group.data(), idx.size()),
+                          std::span<std::uint8_t*>(out.data(), idx.size()));
+        },
+        [&](std::size_t i) { blocked[i] = occluded_single(tree, rays[i]) ? 1 : 0; });
+}
+
+}  // namespace
+
+void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk),
+                    [&](const auto& r) { intersect_range(tree, rays, hits, r.begin(), r.end()); });
+}
+
+void occluded_batch(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rays.size(), kChunk),
+                    [&](const auto& r) { occluded_range(tree, rays, blocked, r.begin(), r.end()); });
+}
+
+void intersect_serial(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
+  intersect_range(tree, rays, hits, 0, rays.size());
+}
+
+void occluded_serial(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+  occluded_range(tree, rays, blocked, 0, rays.size());
+}
+
+}  // namespace lvbrt::kd_detail
