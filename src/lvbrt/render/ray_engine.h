@@ -15,10 +15,14 @@ namespace lvbrt {
 
 /// Closest hit and any hit on [ray.tmin, ray.tmax]. RayHit::triangle indexes Scene::triangles;
 /// RayHit::leaf is the engine's leaf id (kNoHit when it has none).
+/// The batch forms answer many rays on the calling thread, each exactly as the single call.
 template <class E>
-concept RayEngine = requires(const E& e, const Ray& r) {
+concept RayEngine = requires(const E& e, const Ray& r, std::span<const Ray> rays, std::span<RayHit> hits,
+                             std::span<std::uint8_t> blocked) {
   { e.intersect(r) } -> std::same_as<RayHit>;
   { e.occluded(r) } -> std::same_as<bool>;
+  e.intersect(rays, hits);
+  e.occluded(rays, blocked);
   { E::kName } -> std::convertible_to<const char*>;
 };
 

@@ -71,6 +71,8 @@ struct TileScratch {
   std::vector<ShadowJob> shadows;
   std::vector<Rgb> accum;
   std::vector<LightTestTally> map;  // per tile pixel, when the light-test map is on
+  std::vector<Ray> rays;                // one bounce's rays, or the shadow rays to trace, as a batch
+  std::vector<std::uint8_t> blocked;    // the shadow batch's answers
 };
 
 inline double since(std::chrono::steady_clock::time_point& last) {
@@ -114,8 +116,16 @@ class WhittedTracer {
       for (std::size_t i = 0; i < s.current.size(); ++i) shade(s.current[i], s.hits[i], depth, s, stats);
       stats.times.shading += since(clock);
 
+      // One batch call for the tile's shadow rays (the kd-tree groups coherent ones into
+      // packets); every answer equals the single-ray call's, so the image does not change.
+      s.rays.clear();
+      for (const ShadowJob& job : s.shadows)
+        if (job.trace) s.rays.push_back(job.ray);
+      s.blocked.resize(s.rays.size());
+      engine_.occluded(std::span<const Ray>(s.rays), std::span<std::uint8_t>(s.blocked));
+      std::size_t traced = 0;
       for (const ShadowJob& job : s.shadows) {
-        const bool blocked = job.trace && engine_.occluded(job.ray);
+        const bool blocked = job.trace && s.blocked[traced++] != 0;
         if (blocked)
           ++stats.lights[job.light].occluded;
         else
@@ -151,8 +161,10 @@ class WhittedTracer {
   }
 
   void trace(whitted_detail::TileScratch& s) const {
+    s.rays.resize(s.current.size());
+    for (std::size_t i = 0; i < s.current.size(); ++i) s.rays[i] = s.current[i].ray;
     s.hits.resize(s.current.size());
-    for (std::size_t i = 0; i < s.current.size(); ++i) s.hits[i] = engine_.intersect(s.current[i].ray);
+    engine_.intersect(std::span<const Ray>(s.rays), std::span<RayHit>(s.hits));
   }
 
   void shade(const whitted_detail::PathRay& r, const RayHit& hit, int depth, whitted_detail::TileScratch& s,
