@@ -1,61 +1,43 @@
 // SAH kd-tree construction in O(N log N) (Wald & Havran 2006): split candidates are the
 // sorted extents ("events") of the triangles clipped to the node cell; events are sorted once
 // at the root and kept sorted by filtering, and only the triangles that straddle a split are
-// clipped again and re-sorted.
+// clipped again, sorted and merged in.
+//
+// Memory is what this build spends its time on besides the SAH sweep, so: one event buffer
+// per node (kdtree_events.h), per-thread scratch for the straddling triangles, and the nodes
+// written directly in their final layout (kdtree_subtree.h).
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <memory>
+#include <limits>
+#include <stdexcept>
 
 #include "lvbrt/accel/clip.h"
 #include "lvbrt/accel/kdtree.h"
+#include "lvbrt/accel/kdtree_events.h"
+#include "lvbrt/accel/kdtree_subtree.h"
 #include "lvbrt/base/stopwatch.h"
 
 namespace lvbrt {
 namespace {
 
-enum EventType : std::uint32_t { kEnd = 0, kPlanar = 1, kStart = 2 };
-
-struct Event {
-  float pos;
-  std::uint32_t tri;
-  std::uint32_t type;
-  // Wald–Havran order: by position, then end < planar < start.
-  bool operator<(const Event& o) const { return pos < o.pos || (pos == o.pos && type < o.type); }
-};
-
-using Events = std::array<std::vector<Event>, 3>;
+using kdbuild::AxisEvents;
+using kdbuild::Event;
+using kdbuild::NodeEvents;
+using kdbuild::Subtree;
+using kdbuild::kEnd;
+using kdbuild::kPlanar;
+using kdbuild::kStart;
 
 enum Side : std::uint8_t { kBoth = 0, kLeftOnly = 1, kRightOnly = 2 };
 
 // Subtrees with more triangles than this build their children in parallel.
 constexpr std::size_t kParallelThreshold = 4096;
 
-struct BuildNode {
-  int axis = -1;  // -1: leaf
-  float split = 0;
-  std::unique_ptr<BuildNode> below, above;
-  std::vector<std::uint32_t> triangles;  // leaves only
-  Aabbf cell, tight;
-  std::uint32_t depth = 0;
-};
-
 double surface_area(const Vec3f& e) { return 2.0 * (double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x); }
-
-void add_events(Events& ev, std::uint32_t tri, const Aabbf& box) {
-  for (int k = 0; k < 3; ++k) {
-    if (box.lo[k] == box.hi[k]) {
-      ev[k].push_back({box.lo[k], tri, kPlanar});
-    } else {
-      ev[k].push_back({box.lo[k], tri, kStart});
-      ev[k].push_back({box.hi[k], tri, kEnd});
-    }
-  }
-}
 
 struct Split {
   double cost = std::numeric_limits<double>::infinity();
@@ -64,11 +46,36 @@ struct Split {
   bool planar_left = true;
 };
 
+// Per-thread working memory of partition(), kept between nodes so that its vectors are
+// allocated once per thread rather than once per node.
+struct PartitionScratch {
+  explicit PartitionScratch(std::size_t triangle_count) : side(triangle_count, kBoth) {}
+  std::vector<std::uint8_t> side;  // per triangle; kBoth outside partition()
+  std::vector<std::uint32_t> straddling;
+  AxisEvents new_left, new_right;  // events of the straddling triangles clipped to each child
+};
+
+// Appends to `out` the events of `src` whose triangle is on `wanted` side, merged with the
+// sorted `extra` (on ties, events of `src` first, as std::merge would).
+void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t>& side, Side wanted,
+                      const std::vector<Event>& extra, std::vector<Event>& out) {
+  std::size_t j = 0;
+  for (const Event& e : src) {
+    if (side[e.tri()] != wanted) continue;
+    while (j < extra.size() && extra[j] < e) out.push_back(extra[j++]);
+    out.push_back(e);
+  }
+  out.insert(out.end(), extra.begin() + static_cast<std::ptrdiff_t>(j), extra.end());
+}
+
 }  // namespace
 
 class KdTreeBuilder {
  public:
-  KdTreeBuilder(std::span<const TriangleVertices> input, const KdTreeConfig& config) : config_(config) {
+  KdTreeBuilder(std::span<const TriangleVertices> input, const KdTreeConfig& config)
+      : config_(config), scratch_([n = input.size()] { return PartitionScratch(n); }) {
+    if (input.size() > kdbuild::kMaxEventTriangle)
+      throw std::length_error("kd-tree: more triangles than the node format can index");
     tree_.config_ = config;
     tree_.triangles_.assign(input.begin(), input.end());
   }
@@ -76,55 +83,54 @@ class KdTreeBuilder {
   KdTree run() {
     Stopwatch clock;
     const auto& tris = tree_.triangles_;
-    Events root;
+    AxisEvents root;
     Aabbf bounds;
     std::size_t n = 0;
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
       const Aabbf b = tris[i].bounds();
       if (!is_finite(b.lo) || !is_finite(b.hi)) continue;  // never referenced
       bounds.extend(b);
-      add_events(root, i, b);
+      kdbuild::add_events(root, i, b);
       ++n;
     }
     tree_.bounds_ = bounds;
-    side_of_ = tbb::enumerable_thread_specific<std::vector<std::uint8_t>>(std::vector<std::uint8_t>(tris.size(), kBoth));
-    std::unique_ptr<BuildNode> top;
+    Subtree top;
     if (n == 0) {
-      top = std::make_unique<BuildNode>();
+      emit_leaf(NodeEvents{}, Aabbf{}, 0, top);
     } else {
       tbb::parallel_invoke([&] { std::sort(root[0].begin(), root[0].end()); },
                            [&] { std::sort(root[1].begin(), root[1].end()); },
                            [&] { std::sort(root[2].begin(), root[2].end()); });
+      NodeEvents ev;
+      ev.events.reserve(root[0].size() + root[1].size() + root[2].size());
+      for (int k = 0; k < 3; ++k) {
+        ev.begin[k] = ev.events.size();
+        ev.events.insert(ev.events.end(), root[k].begin(), root[k].end());
+        std::vector<Event>().swap(root[k]);
+      }
+      ev.begin[3] = ev.events.size();
       max_depth_ = config_.depth_limit(n);
-      top = build(std::move(root), bounds, 0, 0);
+      build(std::move(ev), bounds, 0, 0, top);
     }
-    root_area_ = bounds.empty() ? 0 : surface_area(bounds.extent());
-    const std::size_t node_count = 2 * leaf_count_.load() + 1;
-    tree_.nodes_.reserve(node_count);
-    tree_.leaf_of_node_.reserve(node_count);
-    tree_.leaves_.reserve(leaf_count_.load() + 1);
-    tree_.indices_.reserve(reference_count_.load());
-    flatten(*top);
+    tree_.nodes_ = std::move(top.nodes);
+    tree_.leaves_ = std::move(top.leaves);
+    tree_.indices_ = std::move(top.indices);
+    tree_.leaf_of_node_.assign(tree_.nodes_.size(), kNoHit);
+    for (std::uint32_t i = 0; i < tree_.leaves_.size(); ++i) tree_.leaf_of_node_[tree_.leaves_[i].node] = i;
     float max_abs = 0;
     if (!bounds.empty())
       for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, std::abs(bounds.lo[k]), std::abs(bounds.hi[k])});
     tree_.confirm_tolerance_ = 1e-5f * max_abs;
-    tree_.stats_.sah_cost = sah_cost_;
+    tree_.stats_.sah_cost = sah_cost();
     tree_.compute_stats();
     tree_.stats_.build_seconds = clock.seconds();
     return std::move(tree_);
   }
 
  private:
-  static std::size_t count_triangles(const Events& ev) {
-    std::size_t n = 0;
-    for (const Event& e : ev[0]) n += e.type != kEnd;
-    return n;
-  }
-
   // Best SAH split over all axes; candidates strictly inside the cell only, so no child has
-  // zero thickness.
-  Split find_split(const Events& ev, const Aabbf& cell, std::size_t n) const {
+  // zero thickness. Ties go to the lower axis, then the lower position, then planar-left.
+  Split find_split(const NodeEvents& ev, const Aabbf& cell, std::size_t n) const {
     Split best;
     const Vec3f ext = cell.extent();
     const double area = surface_area(ext);
@@ -135,13 +141,13 @@ class KdTreeBuilder {
       const double cross_area = double(ext[k1]) * ext[k2];
       const double perimeter = double(ext[k1]) + ext[k2];
       std::size_t nl = 0, nr = n;
-      const auto& e = ev[k];
+      const std::span<const Event> e = ev.axis(k);
       for (std::size_t i = 0; i < e.size();) {
         const float p = e[i].pos;
         std::size_t ends = 0, planars = 0, starts = 0;
-        while (i < e.size() && e[i].pos == p && e[i].type == kEnd) ++ends, ++i;
-        while (i < e.size() && e[i].pos == p && e[i].type == kPlanar) ++planars, ++i;
-        while (i < e.size() && e[i].pos == p && e[i].type == kStart) ++starts, ++i;
+        while (i < e.size() && e[i].pos == p && e[i].type() == kEnd) ++ends, ++i;
+        while (i < e.size() && e[i].pos == p && e[i].type() == kPlanar) ++planars, ++i;
+        while (i < e.size() && e[i].pos == p && e[i].type() == kStart) ++starts, ++i;
         nr -= planars + ends;
         if (p > cell.lo[k] && p < cell.hi[k]) {
           const double left = double(p) - cell.lo[k], right = double(cell.hi[k]) - p;
@@ -162,151 +168,158 @@ class KdTreeBuilder {
     return best;
   }
 
-  std::unique_ptr<BuildNode> make_leaf(const Events& ev, const Aabbf& cell, int depth) {
-    auto leaf = std::make_unique<BuildNode>();
-    leaf->cell = cell;
-    leaf->depth = static_cast<std::uint32_t>(depth);
-    for (const Event& e : ev[0])
-      if (e.type != kEnd) leaf->triangles.push_back(e.tri);
-    std::sort(leaf->triangles.begin(), leaf->triangles.end());
-    leaf_count_.fetch_add(1, std::memory_order_relaxed);
-    reference_count_.fetch_add(leaf->triangles.size(), std::memory_order_relaxed);
+  void emit_leaf(const NodeEvents& ev, const Aabbf& cell, int depth, Subtree& out) const {
+    KdLeaf leaf;
+    leaf.node = static_cast<std::uint32_t>(out.nodes.size());
+    leaf.first = static_cast<std::uint32_t>(out.indices.size());
+    for (const Event& e : ev.axis(0))
+      if (e.type() != kEnd) out.indices.push_back(e.tri());
+    std::sort(out.indices.begin() + leaf.first, out.indices.end());
+    leaf.count = static_cast<std::uint32_t>(out.indices.size() - leaf.first);
+    leaf.depth = static_cast<std::uint32_t>(depth);
+    leaf.cell = cell;
     // The events are the clipped extents, so their extremes are the tight box.
-    for (int k = 0; k < 3; ++k)
-      if (!ev[k].empty()) {
-        leaf->tight.lo[k] = ev[k].front().pos;
-        leaf->tight.hi[k] = ev[k].back().pos;
+    for (int k = 0; k < 3; ++k) {
+      const std::span<const Event> e = ev.axis(k);
+      if (!e.empty()) {
+        leaf.tight.lo[k] = e.front().pos;
+        leaf.tight.hi[k] = e.back().pos;
       }
-    return leaf;
+    }
+    out.nodes.push_back(KdNode::leaf(leaf.first, leaf.count));
+    out.leaves.push_back(leaf);
   }
 
-  std::unique_ptr<BuildNode> build(Events ev, const Aabbf& cell, int depth, int bad_refines) {
-    const std::size_t n = count_triangles(ev);
+  // Builds the subtree of `cell` and appends it to `out` in depth-first order.
+  void build(NodeEvents ev, const Aabbf& cell, int depth, int bad_refines, Subtree& out) {
+    const std::size_t n = ev.triangle_count();
     if (n == 0 || depth >= max_depth_ || n <= static_cast<std::size_t>(config_.leaf_triangles))
-      return make_leaf(ev, cell, depth);
+      return emit_leaf(ev, cell, depth, out);
     const Split split = find_split(ev, cell, n);
     const double leaf_cost = config_.intersection_cost * double(n);
-    if (split.axis < 0) return make_leaf(ev, cell, depth);
+    if (split.axis < 0) return emit_leaf(ev, cell, depth, out);
     if (split.cost > leaf_cost) ++bad_refines;
     const bool may_stop = n <= static_cast<std::size_t>(config_.max_leaf_triangles);
     if (may_stop && ((split.cost > 4 * leaf_cost && n < 16) || bad_refines > config_.bad_refine_limit ||
                      (split.cost >= leaf_cost && n <= 1)))
-      return make_leaf(ev, cell, depth);
+      return emit_leaf(ev, cell, depth, out);
 
     Aabbf left_cell = cell, right_cell = cell;
     left_cell.hi[split.axis] = split.pos;
     right_cell.lo[split.axis] = split.pos;
-    Events left, right;
+    NodeEvents left, right;
     partition(ev, split, left_cell, right_cell, left, right);
-    ev = Events{};  // free the parent's events before descending
+    ev.release();  // free the parent's events before descending
 
-    auto node = std::make_unique<BuildNode>();
-    node->axis = split.axis;
-    node->split = split.pos;
-    node->cell = cell;
-    node->depth = static_cast<std::uint32_t>(depth);
-    const auto build_left = [&] { node->below = build(std::move(left), left_cell, depth + 1, bad_refines); };
-    const auto build_right = [&] { node->above = build(std::move(right), right_cell, depth + 1, bad_refines); };
+    const std::size_t index = out.nodes.size();
+    out.nodes.emplace_back();  // filled in once the above child's index is known
     if (n > kParallelThreshold) {
-      tbb::parallel_invoke(build_left, build_right);
+      Subtree above;
+      tbb::parallel_invoke([&] { build(std::move(left), left_cell, depth + 1, bad_refines, out); },
+                           [&] { build(std::move(right), right_cell, depth + 1, bad_refines, above); });
+      out.nodes[index] = KdNode::inner(split.axis, split.pos, static_cast<std::uint32_t>(out.nodes.size()));
+      out.append(above);
     } else {
-      build_left();
-      build_right();
+      build(std::move(left), left_cell, depth + 1, bad_refines, out);
+      out.nodes[index] = KdNode::inner(split.axis, split.pos, static_cast<std::uint32_t>(out.nodes.size()));
+      build(std::move(right), right_cell, depth + 1, bad_refines, out);
     }
-    return node;
   }
 
   // Splits the sorted events into the children's sorted events. Triangles on one side keep
   // their events; straddling ones are clipped to each child cell and their new events merged in.
-  void partition(const Events& ev, const Split& split, const Aabbf& left_cell, const Aabbf& right_cell,
-                 Events& left, Events& right) {
-    // The scratch marks are only used within this call (no task waits here), so a thread's
-    // copy is never used by two builds at once.
-    std::vector<std::uint8_t>& side = side_of_.local();
+  void partition(const NodeEvents& ev, const Split& split, const Aabbf& left_cell, const Aabbf& right_cell,
+                 NodeEvents& left, NodeEvents& right) {
+    // The scratch is only used within this call (no task waits here), so a thread's copy is
+    // never used by two nodes at once.
+    PartitionScratch& s = scratch_.local();
+    std::vector<std::uint8_t>& side = s.side;
     const int k = split.axis;
-    std::vector<std::uint32_t> straddling;
-    for (const Event& e : ev[k]) {
-      if (e.type == kEnd && e.pos <= split.pos) {
-        side[e.tri] = kLeftOnly;
-      } else if (e.type == kStart && e.pos >= split.pos) {
-        side[e.tri] = kRightOnly;
-      } else if (e.type == kPlanar) {
+    const std::span<const Event> split_axis = ev.axis(k);
+    for (const Event& e : split_axis) {
+      if (e.type() == kEnd && e.pos <= split.pos) {
+        side[e.tri()] = kLeftOnly;
+      } else if (e.type() == kStart && e.pos >= split.pos) {
+        side[e.tri()] = kRightOnly;
+      } else if (e.type() == kPlanar) {
         const bool to_left = e.pos < split.pos || (e.pos == split.pos && split.planar_left);
-        side[e.tri] = to_left ? kLeftOnly : kRightOnly;
+        side[e.tri()] = to_left ? kLeftOnly : kRightOnly;
       }
     }
-    for (const Event& e : ev[k])
-      if (e.type == kStart && side[e.tri] == kBoth) straddling.push_back(e.tri);
-    Events new_left, new_right;
-    for (std::uint32_t t : straddling) {
+    s.straddling.clear();
+    for (const Event& e : split_axis)
+      if (e.type() == kStart && side[e.tri()] == kBoth) s.straddling.push_back(e.tri());
+    for (int a = 0; a < 3; ++a) {
+      s.new_left[a].clear();
+      s.new_right[a].clear();
+    }
+    for (std::uint32_t t : s.straddling) {
       const Aabbf lb = clipped_bounds(tree_.triangles_[t], left_cell);
       const Aabbf rb = clipped_bounds(tree_.triangles_[t], right_cell);
-      if (!lb.empty()) add_events(new_left, t, lb);
-      if (!rb.empty()) add_events(new_right, t, rb);
+      if (!lb.empty()) kdbuild::add_events(s.new_left, t, lb);
+      if (!rb.empty()) kdbuild::add_events(s.new_right, t, rb);
+    }
+    // Exact sizes up front, so each child's buffer is allocated once.
+    std::size_t left_total = 0, right_total = 0;
+    for (const Event& e : ev.events) {
+      left_total += side[e.tri()] == kLeftOnly;
+      right_total += side[e.tri()] == kRightOnly;
     }
     for (int a = 0; a < 3; ++a) {
-      // Exact sizes up front: large event arrays are the bulk of the build's allocations.
-      std::size_t nl = 0, nr = 0;
-      for (const Event& e : ev[a]) {
-        nl += side[e.tri] == kLeftOnly;
-        nr += side[e.tri] == kRightOnly;
-      }
-      left[a].reserve(nl + new_left[a].size());
-      right[a].reserve(nr + new_right[a].size());
-      for (const Event& e : ev[a]) {
-        if (side[e.tri] == kLeftOnly) left[a].push_back(e);
-        else if (side[e.tri] == kRightOnly) right[a].push_back(e);
-      }
-      merge_into(left[a], new_left[a]);
-      merge_into(right[a], new_right[a]);
+      std::sort(s.new_left[a].begin(), s.new_left[a].end());
+      std::sort(s.new_right[a].begin(), s.new_right[a].end());
+      left_total += s.new_left[a].size();
+      right_total += s.new_right[a].size();
     }
-    // Reset the marks for the next node built on this thread.
-    for (const Event& e : ev[k]) side[e.tri] = kBoth;
+    left.events.reserve(left_total);
+    right.events.reserve(right_total);
+    for (int a = 0; a < 3; ++a) {
+      left.begin[a] = left.events.size();
+      right.begin[a] = right.events.size();
+      filter_and_merge(ev.axis(a), side, kLeftOnly, s.new_left[a], left.events);
+      filter_and_merge(ev.axis(a), side, kRightOnly, s.new_right[a], right.events);
+    }
+    left.begin[3] = left.events.size();
+    right.begin[3] = right.events.size();
+    // Reset the marks for the next node partitioned on this thread.
+    for (const Event& e : split_axis) side[e.tri()] = kBoth;
   }
 
-  static void merge_into(std::vector<Event>& sorted, std::vector<Event>& extra) {
-    if (extra.empty()) return;
-    std::sort(extra.begin(), extra.end());
-    const std::size_t mid = sorted.size();
-    sorted.insert(sorted.end(), extra.begin(), extra.end());
-    std::inplace_merge(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(mid), sorted.end());
-  }
-
-  // Depth-first layout: a node, then its below subtree, then its above subtree.
-  void flatten(const BuildNode& n) {
-    const std::uint32_t index = static_cast<std::uint32_t>(tree_.nodes_.size());
-    tree_.nodes_.emplace_back();
-    tree_.leaf_of_node_.push_back(kNoHit);
-    const double p = root_area_ > 0 ? surface_area(n.cell.extent()) / root_area_ : 1.0;
-    if (n.axis < 0) {
-      KdLeaf leaf;
-      leaf.node = index;
-      leaf.first = static_cast<std::uint32_t>(tree_.indices_.size());
-      leaf.count = static_cast<std::uint32_t>(n.triangles.size());
-      leaf.depth = n.depth;
-      leaf.cell = n.cell;
-      leaf.tight = n.tight;
-      tree_.leaf_of_node_[index] = static_cast<std::uint32_t>(tree_.leaves_.size());
-      tree_.leaves_.push_back(leaf);
-      tree_.indices_.insert(tree_.indices_.end(), n.triangles.begin(), n.triangles.end());
-      tree_.nodes_[index] = KdNode::leaf(leaf.first, leaf.count);
-      sah_cost_ += config_.intersection_cost * p * double(leaf.count);
-      return;
+  // Expected cost per ray under the SAH model. Summed over the nodes in depth-first order
+  // (the order of the tree's layout), with the cells re-derived from the splits exactly as
+  // the build derived them, so the value is reproducible bit for bit.
+  double sah_cost() const {
+    const Aabbf& root = tree_.bounds_;
+    const double root_area = root.empty() ? 0 : surface_area(root.extent());
+    double sum = 0;
+    struct Pending {
+      std::uint32_t node;
+      Aabbf cell;
+    };
+    std::vector<Pending> stack{{0, root}};
+    while (!stack.empty()) {
+      const Pending at = stack.back();
+      stack.pop_back();
+      const KdNode& node = tree_.nodes_[at.node];
+      const double p = root_area > 0 ? surface_area(at.cell.extent()) / root_area : 1.0;
+      if (node.is_leaf()) {
+        sum += config_.intersection_cost * p * double(node.triangle_count());
+        continue;
+      }
+      sum += config_.traversal_cost * p;
+      Aabbf below = at.cell, above = at.cell;
+      below.hi[node.axis()] = node.split();
+      above.lo[node.axis()] = node.split();
+      stack.push_back({node.above_child(), above});
+      stack.push_back({at.node + 1, below});
     }
-    sah_cost_ += config_.traversal_cost * p;
-    flatten(*n.below);
-    const std::uint32_t above = static_cast<std::uint32_t>(tree_.nodes_.size());
-    flatten(*n.above);
-    tree_.nodes_[index] = KdNode::inner(n.axis, n.split, above);
+    return sum;
   }
 
   KdTreeConfig config_;
   KdTree tree_;
   int max_depth_ = 0;
-  double root_area_ = 0;
-  double sah_cost_ = 0;
-  tbb::enumerable_thread_specific<std::vector<std::uint8_t>> side_of_;
-  std::atomic<std::size_t> leaf_count_{0}, reference_count_{0};  // for reserving the arrays
+  tbb::enumerable_thread_specific<PartitionScratch> scratch_;
 };
 
 KdTree KdTree::build(std::span<const TriangleVertices> triangles, const KdTreeConfig& config) {

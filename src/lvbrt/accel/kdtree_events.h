@@ -1,0 +1,74 @@
+#pragma once
+// Build-internal (kdtree_build.cpp): the split-candidate events of the O(N log N) kd-tree
+// build (Wald & Havran 2006, §4) and the per-node lists that hold them.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "lvbrt/geometry/aabb.h"
+
+namespace lvbrt::kdbuild {
+
+enum EventType : std::uint32_t { kEnd = 0, kPlanar = 1, kStart = 2 };
+
+/// One end of a triangle's (clipped) extent along one axis. 8 bytes: the event lists are
+/// the bulk of the build's memory traffic, so the type shares a word with the triangle index
+/// (triangle indices fit in 30 bits, as in the node format).
+struct Event {
+  float pos;
+  std::uint32_t tri_and_type;
+
+  static Event make(float pos, std::uint32_t tri, EventType type) { return {pos, (tri << 2) | type}; }
+  std::uint32_t tri() const { return tri_and_type >> 2; }
+  std::uint32_t type() const { return tri_and_type & 3u; }
+  // Wald–Havran order: by position, then end < planar < start. Events equal under this
+  // order may appear in any order: the build only counts them and collects their triangles
+  // into sets, so the tree does not depend on it.
+  bool operator<(const Event& o) const { return pos < o.pos || (pos == o.pos && type() < o.type()); }
+};
+static_assert(sizeof(Event) == 8);
+
+/// Largest triangle index an Event can hold.
+inline constexpr std::size_t kMaxEventTriangle = (std::size_t{1} << 30) - 1;
+
+/// Events being collected per axis, before they are sorted.
+using AxisEvents = std::array<std::vector<Event>, 3>;
+
+/// Appends the events of a triangle whose extent in the node is `box`: a planar event on
+/// axes where it is flat, a start and an end elsewhere.
+inline void add_events(AxisEvents& ev, std::uint32_t tri, const Aabbf& box) {
+  for (int k = 0; k < 3; ++k) {
+    if (box.lo[k] == box.hi[k]) {
+      ev[k].push_back(Event::make(box.lo[k], tri, kPlanar));
+    } else {
+      ev[k].push_back(Event::make(box.lo[k], tri, kStart));
+      ev[k].push_back(Event::make(box.hi[k], tri, kEnd));
+    }
+  }
+}
+
+/// A node's sorted events on the three axes, in one allocation (axis 0, then 1, then 2):
+/// one buffer per node instead of three halves the allocator's share of the build.
+struct NodeEvents {
+  std::vector<Event> events;
+  std::array<std::size_t, 4> begin{};  ///< axis k is events[begin[k], begin[k + 1])
+
+  std::span<const Event> axis(int k) const {
+    return std::span<const Event>(events).subspan(begin[k], begin[k + 1] - begin[k]);
+  }
+  /// Every triangle has a start or planar event on each axis, so axis 0 counts them.
+  std::size_t triangle_count() const {
+    std::size_t n = 0;
+    for (const Event& e : axis(0)) n += e.type() != kEnd;
+    return n;
+  }
+  void release() {
+    std::vector<Event>().swap(events);
+    begin = {};
+  }
+};
+
+}  // namespace lvbrt::kdbuild
