@@ -8,11 +8,14 @@
 // written directly in their final layout (kdtree_subtree.h).
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 
 #include "lvbrt/accel/clip.h"
@@ -27,7 +30,7 @@ namespace {
 using kdbuild::AxisEvents;
 using kdbuild::Event;
 using kdbuild::NodeEvents;
-using kdbuild::Subtree;
+using kdbuild::SubtreeWriter;
 using kdbuild::kEnd;
 using kdbuild::kPlanar;
 using kdbuild::kStart;
@@ -46,26 +49,39 @@ struct Split {
   bool planar_left = true;
 };
 
-// Per-thread working memory of partition(), kept between nodes so that its vectors are
-// allocated once per thread rather than once per node.
-struct PartitionScratch {
-  explicit PartitionScratch(std::size_t triangle_count) : side(triangle_count, kBoth) {}
+// Per-thread working memory, kept between nodes so that its vectors are allocated once per
+// thread rather than once per node. Used only by code that does not wait for tasks, so a
+// thread's copy is never used by two nodes at once.
+struct BuildScratch {
+  // Depths are capped at 60 (KdTreeConfig::depth_limit), so 64 levels always suffice; they
+  // are sized once because ancestors hold references into them.
+  explicit BuildScratch(std::size_t triangle_count) : side(triangle_count, kBoth), levels(64) {}
   std::vector<std::uint8_t> side;  // per triangle; kBoth outside partition()
   std::vector<std::uint32_t> straddling;
   AxisEvents new_left, new_right;  // events of the straddling triangles clipped to each child
+  std::vector<std::uint32_t> leaf_triangles;
+  std::vector<std::array<NodeEvents, 2>> levels;  // build_sequential(): children per relative depth
 };
 
-// Appends to `out` the events of `src` whose triangle is on `wanted` side, merged with the
-// sorted `extra` (on ties, events of `src` first, as std::merge would).
-void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t>& side, Side wanted,
-                      const std::vector<Event>& extra, std::vector<Event>& out) {
-  std::size_t j = 0;
+// Appends the events of `src` whose triangle lies on one side only to that side's output,
+// merged with that side's sorted `extra` events (on ties, events of `src` first, as
+// std::merge would). One pass serves both children.
+void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t>& side,
+                      const std::vector<Event>& extra_left, const std::vector<Event>& extra_right,
+                      std::vector<Event>& left, std::vector<Event>& right) {
+  std::size_t l = 0, r = 0;
   for (const Event& e : src) {
-    if (side[e.tri()] != wanted) continue;
-    while (j < extra.size() && extra[j] < e) out.push_back(extra[j++]);
-    out.push_back(e);
+    const std::uint8_t s = side[e.tri()];
+    if (s == kLeftOnly) {
+      while (l < extra_left.size() && extra_left[l] < e) left.push_back(extra_left[l++]);
+      left.push_back(e);
+    } else if (s == kRightOnly) {
+      while (r < extra_right.size() && extra_right[r] < e) right.push_back(extra_right[r++]);
+      right.push_back(e);
+    }
   }
-  out.insert(out.end(), extra.begin() + static_cast<std::ptrdiff_t>(j), extra.end());
+  left.insert(left.end(), extra_left.begin() + static_cast<std::ptrdiff_t>(l), extra_left.end());
+  right.insert(right.end(), extra_right.begin() + static_cast<std::ptrdiff_t>(r), extra_right.end());
 }
 
 }  // namespace
@@ -73,7 +89,7 @@ void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t
 class KdTreeBuilder {
  public:
   KdTreeBuilder(std::span<const TriangleVertices> input, const KdTreeConfig& config)
-      : config_(config), scratch_([n = input.size()] { return PartitionScratch(n); }) {
+      : config_(config), scratch_([n = input.size()] { return BuildScratch(n); }) {
     if (input.size() > kdbuild::kMaxEventTriangle)
       throw std::length_error("kd-tree: more triangles than the node format can index");
     tree_.config_ = config;
@@ -94,9 +110,9 @@ class KdTreeBuilder {
       ++n;
     }
     tree_.bounds_ = bounds;
-    Subtree top;
+    SubtreeWriter top;
     if (n == 0) {
-      emit_leaf(NodeEvents{}, Aabbf{}, 0, top);
+      emit_leaf(NodeEvents{}, Aabbf{}, 0, top, scratch_.local());
     } else {
       tbb::parallel_invoke([&] { std::sort(root[0].begin(), root[0].end()); },
                            [&] { std::sort(root[1].begin(), root[1].end()); },
@@ -109,12 +125,11 @@ class KdTreeBuilder {
         std::vector<Event>().swap(root[k]);
       }
       ev.begin[3] = ev.events.size();
+      ev.triangles = n;
       max_depth_ = config_.depth_limit(n);
       build(std::move(ev), bounds, 0, 0, top);
     }
-    tree_.nodes_ = std::move(top.nodes);
-    tree_.leaves_ = std::move(top.leaves);
-    tree_.indices_ = std::move(top.indices);
+    top.write_to(tree_.nodes_, tree_.leaves_, tree_.indices_);
     tree_.leaf_of_node_.assign(tree_.nodes_.size(), kNoHit);
     for (std::uint32_t i = 0; i < tree_.leaves_.size(); ++i) tree_.leaf_of_node_[tree_.leaves_[i].node] = i;
     float max_abs = 0;
@@ -130,52 +145,60 @@ class KdTreeBuilder {
  private:
   // Best SAH split over all axes; candidates strictly inside the cell only, so no child has
   // zero thickness. Ties go to the lower axis, then the lower position, then planar-left.
+  // Large nodes sweep the three axes in parallel (the sweeps are independent and the pick
+  // below is the one the sequential order would make).
   Split find_split(const NodeEvents& ev, const Aabbf& cell, std::size_t n) const {
+    const double area = surface_area(cell.extent());
+    if (!(area > 0)) return Split{};
+    std::array<Split, 3> per_axis;
+    const auto sweep = [&](int k) { per_axis[k] = best_split_on_axis(ev.axis(k), cell, k, n, area); };
+    if (n > kParallelThreshold) {
+      tbb::parallel_invoke([&] { sweep(0); }, [&] { sweep(1); }, [&] { sweep(2); });
+    } else {
+      for (int k = 0; k < 3; ++k) sweep(k);
+    }
+    Split best;
+    for (const Split& candidate : per_axis)
+      if (candidate.cost < best.cost) best = candidate;
+    return best;
+  }
+
+  // The SAH sweep over one axis's sorted events (Wald & Havran, §4.2).
+  Split best_split_on_axis(std::span<const Event> e, const Aabbf& cell, int k, std::size_t n, double area) const {
     Split best;
     const Vec3f ext = cell.extent();
-    const double area = surface_area(ext);
-    if (!(area > 0)) return best;
     const double inv_area = 1.0 / area;
-    for (int k = 0; k < 3; ++k) {
-      const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-      const double cross_area = double(ext[k1]) * ext[k2];
-      const double perimeter = double(ext[k1]) + ext[k2];
-      std::size_t nl = 0, nr = n;
-      const std::span<const Event> e = ev.axis(k);
-      for (std::size_t i = 0; i < e.size();) {
-        const float p = e[i].pos;
-        std::size_t ends = 0, planars = 0, starts = 0;
-        while (i < e.size() && e[i].pos == p && e[i].type() == kEnd) ++ends, ++i;
-        while (i < e.size() && e[i].pos == p && e[i].type() == kPlanar) ++planars, ++i;
-        while (i < e.size() && e[i].pos == p && e[i].type() == kStart) ++starts, ++i;
-        nr -= planars + ends;
-        if (p > cell.lo[k] && p < cell.hi[k]) {
-          const double left = double(p) - cell.lo[k], right = double(cell.hi[k]) - p;
-          const double pl = 2.0 * (cross_area + left * perimeter) * inv_area;
-          const double pr = 2.0 * (cross_area + right * perimeter) * inv_area;
-          for (const bool planar_left : {true, false}) {
-            const std::size_t a = nl + (planar_left ? planars : 0), b = nr + (planar_left ? 0 : planars);
-            const double factor = (a == 0 || b == 0) ? 1.0 - config_.empty_bonus : 1.0;
-            const double isect = config_.intersection_cost * (pl * a + pr * b);
-            const double cost = config_.bonus_includes_traversal ? factor * (config_.traversal_cost + isect)
-                                                                 : config_.traversal_cost + factor * isect;
-            if (cost < best.cost) best = Split{cost, k, p, planar_left};
-          }
+    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+    const double cross_area = double(ext[k1]) * ext[k2];
+    const double perimeter = double(ext[k1]) + ext[k2];
+    std::size_t nl = 0, nr = n;
+    for (std::size_t i = 0; i < e.size();) {
+      const float p = e[i].pos;
+      std::size_t ends = 0, planars = 0, starts = 0;
+      while (i < e.size() && e[i].pos == p && e[i].type() == kEnd) ++ends, ++i;
+      while (i < e.size() && e[i].pos == p && e[i].type() == kPlanar) ++planars, ++i;
+      while (i < e.size() && e[i].pos == p && e[i].type() == kStart) ++starts, ++i;
+      nr -= planars + ends;
+      if (p > cell.lo[k] && p < cell.hi[k]) {
+        const double left = double(p) - cell.lo[k], right = double(cell.hi[k]) - p;
+        const double pl = 2.0 * (cross_area + left * perimeter) * inv_area;
+        const double pr = 2.0 * (cross_area + right * perimeter) * inv_area;
+        for (const bool planar_left : {true, false}) {
+          const std::size_t a = nl + (planar_left ? planars : 0), b = nr + (planar_left ? 0 : planars);
+          const double factor = (a == 0 || b == 0) ? 1.0 - config_.empty_bonus : 1.0;
+          const double isect = config_.intersection_cost * (pl * a + pr * b);
+          const double cost = config_.bonus_includes_traversal ? factor * (config_.traversal_cost + isect)
+                                                               : config_.traversal_cost + factor * isect;
+          if (cost < best.cost) best = Split{cost, k, p, planar_left};
         }
-        nl += starts + planars;
       }
+      nl += starts + planars;
     }
     return best;
   }
 
-  void emit_leaf(const NodeEvents& ev, const Aabbf& cell, int depth, Subtree& out) const {
+  void emit_leaf(const NodeEvents& ev, const Aabbf& cell, int depth, SubtreeWriter& out, BuildScratch& s) const {
     KdLeaf leaf;
-    leaf.node = static_cast<std::uint32_t>(out.nodes.size());
-    leaf.first = static_cast<std::uint32_t>(out.indices.size());
-    for (const Event& e : ev.axis(0))
-      if (e.type() != kEnd) out.indices.push_back(e.tri());
-    std::sort(out.indices.begin() + leaf.first, out.indices.end());
-    leaf.count = static_cast<std::uint32_t>(out.indices.size() - leaf.first);
     leaf.depth = static_cast<std::uint32_t>(depth);
     leaf.cell = cell;
     // The events are the clipped extents, so their extremes are the tight box.
@@ -186,64 +209,97 @@ class KdTreeBuilder {
         leaf.tight.hi[k] = e.back().pos;
       }
     }
-    out.nodes.push_back(KdNode::leaf(leaf.first, leaf.count));
-    out.leaves.push_back(leaf);
+    std::vector<std::uint32_t>& triangles = s.leaf_triangles;
+    triangles.clear();
+    for (const Event& e : ev.axis(0))
+      if (e.type() != kEnd) triangles.push_back(e.tri());
+    std::sort(triangles.begin(), triangles.end());
+    out.add_leaf(leaf, triangles);
   }
 
-  // Builds the subtree of `cell` and appends it to `out` in depth-first order.
-  void build(NodeEvents ev, const Aabbf& cell, int depth, int bad_refines, Subtree& out) {
-    const std::size_t n = ev.triangle_count();
-    if (n == 0 || depth >= max_depth_ || n <= static_cast<std::size_t>(config_.leaf_triangles))
-      return emit_leaf(ev, cell, depth, out);
+  // The split to make, or none where the node becomes a leaf (the SAH termination rules).
+  std::optional<Split> choose_split(const NodeEvents& ev, const Aabbf& cell, int depth, int& bad_refines) const {
+    const std::size_t n = ev.triangles;
+    if (n == 0 || depth >= max_depth_ || n <= static_cast<std::size_t>(config_.leaf_triangles)) return std::nullopt;
     const Split split = find_split(ev, cell, n);
     const double leaf_cost = config_.intersection_cost * double(n);
-    if (split.axis < 0) return emit_leaf(ev, cell, depth, out);
+    if (split.axis < 0) return std::nullopt;
     if (split.cost > leaf_cost) ++bad_refines;
     const bool may_stop = n <= static_cast<std::size_t>(config_.max_leaf_triangles);
     if (may_stop && ((split.cost > 4 * leaf_cost && n < 16) || bad_refines > config_.bad_refine_limit ||
                      (split.cost >= leaf_cost && n <= 1)))
-      return emit_leaf(ev, cell, depth, out);
+      return std::nullopt;
+    return split;
+  }
 
-    Aabbf left_cell = cell, right_cell = cell;
-    left_cell.hi[split.axis] = split.pos;
-    right_cell.lo[split.axis] = split.pos;
+  static std::pair<Aabbf, Aabbf> child_cells(const Aabbf& cell, const Split& split) {
+    Aabbf below = cell, above = cell;
+    below.hi[split.axis] = split.pos;
+    above.lo[split.axis] = split.pos;
+    return {below, above};
+  }
+
+  // Builds the subtree of `cell` and appends it to `out` in depth-first order. Large nodes
+  // build their children in parallel, each in buffers of its own; below the threshold the
+  // whole subtree is built on this thread by build_sequential().
+  void build(NodeEvents ev, const Aabbf& cell, int depth, int bad_refines, SubtreeWriter& out) {
+    if (ev.triangles <= kParallelThreshold) return build_sequential(ev, cell, depth, bad_refines, out, scratch_.local(), 0);
+    const std::optional<Split> split = choose_split(ev, cell, depth, bad_refines);
+    if (!split) return emit_leaf(ev, cell, depth, out, scratch_.local());
+    const auto [left_cell, right_cell] = child_cells(cell, *split);
     NodeEvents left, right;
-    partition(ev, split, left_cell, right_cell, left, right);
+    partition(ev, *split, left_cell, right_cell, left, right, scratch_.local());
     ev.release();  // free the parent's events before descending
 
-    const std::size_t index = out.nodes.size();
-    out.nodes.emplace_back();  // filled in once the above child's index is known
-    if (n > kParallelThreshold) {
-      Subtree above;
-      tbb::parallel_invoke([&] { build(std::move(left), left_cell, depth + 1, bad_refines, out); },
-                           [&] { build(std::move(right), right_cell, depth + 1, bad_refines, above); });
-      out.nodes[index] = KdNode::inner(split.axis, split.pos, static_cast<std::uint32_t>(out.nodes.size()));
-      out.append(above);
-    } else {
-      build(std::move(left), left_cell, depth + 1, bad_refines, out);
-      out.nodes[index] = KdNode::inner(split.axis, split.pos, static_cast<std::uint32_t>(out.nodes.size()));
-      build(std::move(right), right_cell, depth + 1, bad_refines, out);
-    }
+    const SubtreeWriter::Slot slot = out.reserve_inner();
+    SubtreeWriter above;
+    tbb::parallel_invoke([&] { build(std::move(left), left_cell, depth + 1, bad_refines, out); },
+                         [&] { build(std::move(right), right_cell, depth + 1, bad_refines, above); });
+    out.fill_inner(slot, split->axis, split->pos);
+    out.splice(std::move(above));
+  }
+
+  // A subtree built on one thread, with no task waits (so nothing else runs on this thread
+  // meanwhile and its scratch is this subtree's alone). The children of a node at relative
+  // depth r are kept in the scratch's buffers for depth r + 1: the left subtree is complete
+  // before the right child's buffers are needed again, and the buffers keep their capacity,
+  // so after the first few nodes this allocates nothing.
+  void build_sequential(const NodeEvents& ev, const Aabbf& cell, int depth, int bad_refines, SubtreeWriter& out,
+                        BuildScratch& s, std::size_t relative_depth) {
+    const std::optional<Split> split = choose_split(ev, cell, depth, bad_refines);
+    if (!split) return emit_leaf(ev, cell, depth, out, s);
+    const auto [left_cell, right_cell] = child_cells(cell, *split);
+    NodeEvents& left = s.levels[relative_depth + 1][0];
+    NodeEvents& right = s.levels[relative_depth + 1][1];
+    partition(ev, *split, left_cell, right_cell, left, right, s);
+
+    const SubtreeWriter::Slot slot = out.reserve_inner();
+    build_sequential(left, left_cell, depth + 1, bad_refines, out, s, relative_depth + 1);
+    out.fill_inner(slot, split->axis, split->pos);
+    build_sequential(right, right_cell, depth + 1, bad_refines, out, s, relative_depth + 1);
   }
 
   // Splits the sorted events into the children's sorted events. Triangles on one side keep
   // their events; straddling ones are clipped to each child cell and their new events merged in.
+  // `left` and `right` are overwritten (their buffers' capacity is reused).
   void partition(const NodeEvents& ev, const Split& split, const Aabbf& left_cell, const Aabbf& right_cell,
-                 NodeEvents& left, NodeEvents& right) {
-    // The scratch is only used within this call (no task waits here), so a thread's copy is
-    // never used by two nodes at once.
-    PartitionScratch& s = scratch_.local();
+                 NodeEvents& left, NodeEvents& right, BuildScratch& s) const {
     std::vector<std::uint8_t>& side = s.side;
     const int k = split.axis;
     const std::span<const Event> split_axis = ev.axis(k);
+    // Each triangle gets at most one mark (its end, start or planar event decides).
+    std::size_t left_count = 0, right_count = 0;
     for (const Event& e : split_axis) {
       if (e.type() == kEnd && e.pos <= split.pos) {
         side[e.tri()] = kLeftOnly;
+        ++left_count;
       } else if (e.type() == kStart && e.pos >= split.pos) {
         side[e.tri()] = kRightOnly;
+        ++right_count;
       } else if (e.type() == kPlanar) {
         const bool to_left = e.pos < split.pos || (e.pos == split.pos && split.planar_left);
         side[e.tri()] = to_left ? kLeftOnly : kRightOnly;
+        ++(to_left ? left_count : right_count);
       }
     }
     s.straddling.clear();
@@ -256,31 +312,31 @@ class KdTreeBuilder {
     for (std::uint32_t t : s.straddling) {
       const Aabbf lb = clipped_bounds(tree_.triangles_[t], left_cell);
       const Aabbf rb = clipped_bounds(tree_.triangles_[t], right_cell);
-      if (!lb.empty()) kdbuild::add_events(s.new_left, t, lb);
-      if (!rb.empty()) kdbuild::add_events(s.new_right, t, rb);
+      if (!lb.empty()) kdbuild::add_events(s.new_left, t, lb), ++left_count;
+      if (!rb.empty()) kdbuild::add_events(s.new_right, t, rb), ++right_count;
     }
-    // Exact sizes up front, so each child's buffer is allocated once.
-    std::size_t left_total = 0, right_total = 0;
-    for (const Event& e : ev.events) {
-      left_total += side[e.tri()] == kLeftOnly;
-      right_total += side[e.tri()] == kRightOnly;
-    }
+    // Capacity for all of the parent's events plus the new ones: a bound that needs no
+    // counting pass; only what is written is touched.
+    std::size_t left_bound = ev.events.size(), right_bound = ev.events.size();
     for (int a = 0; a < 3; ++a) {
       std::sort(s.new_left[a].begin(), s.new_left[a].end());
       std::sort(s.new_right[a].begin(), s.new_right[a].end());
-      left_total += s.new_left[a].size();
-      right_total += s.new_right[a].size();
+      left_bound += s.new_left[a].size();
+      right_bound += s.new_right[a].size();
     }
-    left.events.reserve(left_total);
-    right.events.reserve(right_total);
+    left.events.clear();
+    right.events.clear();
+    left.events.reserve(left_bound);
+    right.events.reserve(right_bound);
     for (int a = 0; a < 3; ++a) {
       left.begin[a] = left.events.size();
       right.begin[a] = right.events.size();
-      filter_and_merge(ev.axis(a), side, kLeftOnly, s.new_left[a], left.events);
-      filter_and_merge(ev.axis(a), side, kRightOnly, s.new_right[a], right.events);
+      filter_and_merge(ev.axis(a), side, s.new_left[a], s.new_right[a], left.events, right.events);
     }
     left.begin[3] = left.events.size();
     right.begin[3] = right.events.size();
+    left.triangles = left_count;
+    right.triangles = right_count;
     // Reset the marks for the next node partitioned on this thread.
     for (const Event& e : split_axis) side[e.tri()] = kBoth;
   }
@@ -319,7 +375,7 @@ class KdTreeBuilder {
   KdTreeConfig config_;
   KdTree tree_;
   int max_depth_ = 0;
-  tbb::enumerable_thread_specific<PartitionScratch> scratch_;
+  tbb::enumerable_thread_specific<BuildScratch> scratch_;
 };
 
 KdTree KdTree::build(std::span<const TriangleVertices> triangles, const KdTreeConfig& config) {

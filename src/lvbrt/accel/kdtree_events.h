@@ -55,19 +55,15 @@ inline void add_events(AxisEvents& ev, std::uint32_t tri, const Aabbf& box) {
 struct NodeEvents {
   std::vector<Event> events;
   std::array<std::size_t, 4> begin{};  ///< axis k is events[begin[k], begin[k + 1])
+  std::size_t triangles = 0;           ///< how many triangles the events are of
 
   std::span<const Event> axis(int k) const {
     return std::span<const Event>(events).subspan(begin[k], begin[k + 1] - begin[k]);
   }
-  /// Every triangle has a start or planar event on each axis, so axis 0 counts them.
-  std::size_t triangle_count() const {
-    std::size_t n = 0;
-    for (const Event& e : axis(0)) n += e.type() != kEnd;
-    return n;
-  }
   void release() {
     std::vector<Event>().swap(events);
     begin = {};
+    triangles = 0;
   }
 };
 

@@ -1,44 +1,169 @@
 #pragma once
 // Build-internal (kdtree_build.cpp): a subtree written directly in the tree's final
-// depth-first format. Sequential parts of the build append to the piece they are given;
-// a subtree built in parallel gets its own piece, appended (relocated) when both children
-// are done. This replaces a pointer tree that was flattened at the end: no allocation per
-// node or leaf, no second pass over scattered nodes.
+// depth-first format, so the build allocates nothing per node or leaf and needs no pointer
+// tree to flatten.
+//
+// Sequential parts of the build append to the writer they are given. A node whose children
+// are built in parallel gives its above child a writer of its own and splices it in when both
+// are done. Splicing moves segments and shifts two numbers per segment; the nodes themselves
+// are copied (and their references relocated) exactly once, in write_to().
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <span>
+#include <type_traits>
 #include <vector>
 
 #include "lvbrt/accel/kdtree.h"
 
 namespace lvbrt::kdbuild {
 
-/// Node indices (above children, KdLeaf::node) and triangle offsets (KdNode::first_triangle,
-/// KdLeaf::first) are relative to the start of the piece.
-struct Subtree {
-  std::vector<KdNode> nodes;
-  std::vector<KdLeaf> leaves;
-  std::vector<std::uint32_t> indices;
+/// An append-only array in fixed-size chunks: growing never copies, and memory is touched
+/// only as it is written (page faults from vectors doubling were a large share of the build).
+template <class T>
+class ChunkedArray {
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
 
-  /// Appends `other` after this piece's nodes, leaves and indices, shifting its references.
-  void append(const Subtree& other) {
-    const auto node_offset = static_cast<std::uint32_t>(nodes.size());
-    const auto index_offset = static_cast<std::uint32_t>(indices.size());
-    nodes.reserve(nodes.size() + other.nodes.size());
-    for (const KdNode& n : other.nodes) {
-      if (n.is_leaf()) {
-        nodes.push_back(KdNode::leaf(n.first_triangle() + index_offset, n.triangle_count()));
-      } else {
-        nodes.push_back(KdNode::inner(n.axis(), n.split(), n.above_child() + node_offset));
-      }
-    }
-    leaves.reserve(leaves.size() + other.leaves.size());
-    for (KdLeaf leaf : other.leaves) {
-      leaf.node += node_offset;
-      leaf.first += index_offset;
-      leaves.push_back(leaf);
-    }
-    indices.insert(indices.end(), other.indices.begin(), other.indices.end());
+ public:
+  // Small enough that malloc serves chunks from its heap (below its mmap threshold), so the
+  // memory of freed chunks is reused rather than unmapped and faulted in afresh.
+  static constexpr std::size_t kChunk = (std::size_t{64} << 10) / sizeof(T);
+
+  std::size_t size() const { return size_; }
+  T& operator[](std::size_t i) { return chunks_[i / kChunk].get()[i % kChunk]; }
+  const T& operator[](std::size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
+  void push_back(const T& v) {
+    if (size_ % kChunk == 0) chunks_.emplace_back(allocate_chunk());
+    std::construct_at(chunks_.back().get() + size_ % kChunk, v);
+    ++size_;
   }
+  /// Copies element i to out[i] for all i.
+  void copy_to(T* out) const {
+    for (std::size_t c = 0; c < chunks_.size(); ++c) {
+      const std::size_t n = std::min(kChunk, size_ - c * kChunk);
+      std::copy_n(chunks_[c].get(), n, out + c * kChunk);
+    }
+  }
+
+ private:
+  struct Free {
+    void operator()(T* p) const { std::free(p); }
+  };
+  static T* allocate_chunk() {
+    // Uninitialised storage: elements are created by push_back (T is trivially copyable).
+    void* p = std::malloc(kChunk * sizeof(T));
+    if (!p) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  std::vector<std::unique_ptr<T, Free>> chunks_;
+  std::size_t size_ = 0;
+};
+
+class SubtreeWriter {
+ public:
+  /// Where a placeholder inner node lies, to be filled in once its above child is known.
+  struct Slot {
+    std::size_t segment, node;
+  };
+
+  /// Counts so far; the next node written gets index node_count() within this writer.
+  std::uint32_t node_count() const { return node_count_; }
+
+  Slot reserve_inner() {
+    Segment& s = open_segment();
+    s.nodes.push_back(KdNode{});
+    ++node_count_;
+    return {segments_.size() - 1, s.nodes.size() - 1};
+  }
+  /// Fills in a reserved node; its above child is the next node this writer gets.
+  void fill_inner(Slot slot, int axis, float split) {
+    segments_[slot.segment].nodes[slot.node] = KdNode::inner(axis, split, node_count_);
+  }
+
+  /// Appends a leaf with the given triangles; its node, first and count fields are set here.
+  void add_leaf(KdLeaf leaf, std::span<const std::uint32_t> triangles) {
+    Segment& s = open_segment();
+    for (std::uint32_t t : triangles) s.indices.push_back(t);
+    leaf.node = node_count_;
+    leaf.first = index_count_;
+    leaf.count = static_cast<std::uint32_t>(triangles.size());
+    s.nodes.push_back(KdNode::leaf(leaf.first, leaf.count));
+    s.leaves.push_back(leaf);
+    ++node_count_;
+    index_count_ += leaf.count;
+  }
+
+  /// Moves everything `other` holds after what this writer holds.
+  void splice(SubtreeWriter&& other) {
+    for (Segment& s : other.segments_) {
+      s.node_start += node_count_;
+      s.index_start += index_count_;
+      segments_.push_back(std::move(s));
+    }
+    node_count_ += other.node_count_;
+    index_count_ += other.index_count_;
+    open_ = false;  // later nodes start a segment whose references are relative to this writer
+  }
+
+  /// Copies the nodes, leaves and indices out, with every reference made absolute.
+  void write_to(std::vector<KdNode>& nodes, std::vector<KdLeaf>& leaves, std::vector<std::uint32_t>& indices) const {
+    std::vector<std::size_t> leaf_start(segments_.size() + 1, 0);
+    for (std::size_t i = 0; i < segments_.size(); ++i) leaf_start[i + 1] = leaf_start[i] + segments_[i].leaves.size();
+    nodes.resize(node_count_);
+    indices.resize(index_count_);
+    leaves.resize(leaf_start.back());
+    // Segments fill disjoint ranges, so they are copied in parallel.
+    tbb::parallel_for(std::size_t{0}, segments_.size(), [&](std::size_t i) {
+      const Segment& s = segments_[i];
+      // References in a segment are relative to the writer it was written in.
+      const std::uint32_t node_shift = s.node_start - s.first_node, index_shift = s.index_start - s.first_index;
+      for (std::size_t j = 0; j < s.nodes.size(); ++j) {
+        const KdNode& n = s.nodes[j];
+        nodes[s.node_start + j] = n.is_leaf() ? KdNode::leaf(n.first_triangle() + index_shift, n.triangle_count())
+                                              : KdNode::inner(n.axis(), n.split(), n.above_child() + node_shift);
+      }
+      KdLeaf* out = leaves.data() + leaf_start[i];
+      s.leaves.copy_to(out);
+      for (std::size_t j = 0; j < s.leaves.size(); ++j) {
+        out[j].node += node_shift;
+        out[j].first += index_shift;
+      }
+      s.indices.copy_to(indices.data() + s.index_start);
+    });
+  }
+
+
+ private:
+  struct Segment {
+    ChunkedArray<KdNode> nodes;
+    ChunkedArray<KdLeaf> leaves;
+    ChunkedArray<std::uint32_t> indices;
+    // Index of the first node (first triangle index) within the writer the segment was
+    // written in, and within the writer that holds it now: the difference is what its
+    // references must be shifted by.
+    std::uint32_t first_node = 0, first_index = 0;
+    std::uint32_t node_start = 0, index_start = 0;
+  };
+
+  Segment& open_segment() {
+    if (!open_) {
+      Segment s;
+      s.first_node = s.node_start = node_count_;
+      s.first_index = s.index_start = index_count_;
+      segments_.push_back(std::move(s));
+      open_ = true;
+    }
+    return segments_.back();
+  }
+
+  std::vector<Segment> segments_;
+  std::uint32_t node_count_ = 0, index_count_ = 0;
+  bool open_ = false;
 };
 
 }  // namespace lvbrt::kdbuild
