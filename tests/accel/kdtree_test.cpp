@@ -246,20 +246,40 @@ TEST(KdTreeInvariants, StatisticsAreConsistent) {
   EXPECT_DOUBLE_EQ(s.references_per_triangle, double(s.triangle_references) / 2000);
 }
 
+// Large enough that the top levels take the parallel paths (children in parallel, axis sweeps
+// in parallel, output segments copied in parallel); every preset, since they take different
+// paths through the termination rules.
 TEST(KdTreeBuild, IdenticalForAnyThreadCount) {
   const auto tris = random_soup(20000, 44, 0.03f);
-  std::vector<KdTree> trees;
-  for (std::size_t threads : {1u, 2u, 4u}) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    trees.push_back(KdTree::build(tris));
-  }
-  for (std::size_t i = 1; i < trees.size(); ++i) {
-    ASSERT_EQ(trees[i].nodes().size(), trees[0].nodes().size());
-    for (std::size_t n = 0; n < trees[0].nodes().size(); ++n) {
-      ASSERT_EQ(trees[i].nodes()[n].word0, trees[0].nodes()[n].word0);
-      ASSERT_EQ(trees[i].nodes()[n].word1, trees[0].nodes()[n].word1);
+  for (const std::string& preset : kdtree_preset_names()) {
+    SCOPED_TRACE(preset);
+    std::vector<KdTree> trees;
+    for (std::size_t threads : {1u, 2u, 4u}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      trees.push_back(KdTree::build(tris, kdtree_preset(preset)));
     }
-    EXPECT_EQ(trees[i].triangle_indices(), trees[0].triangle_indices());
+    for (std::size_t i = 1; i < trees.size(); ++i) {
+      ASSERT_EQ(trees[i].nodes().size(), trees[0].nodes().size());
+      for (std::size_t n = 0; n < trees[0].nodes().size(); ++n) {
+        ASSERT_EQ(trees[i].nodes()[n].word0, trees[0].nodes()[n].word0);
+        ASSERT_EQ(trees[i].nodes()[n].word1, trees[0].nodes()[n].word1);
+        ASSERT_EQ(trees[i].leaf_id(static_cast<std::uint32_t>(n)), trees[0].leaf_id(static_cast<std::uint32_t>(n)));
+      }
+      EXPECT_EQ(trees[i].triangle_indices(), trees[0].triangle_indices());
+      ASSERT_EQ(trees[i].leaves().size(), trees[0].leaves().size());
+      for (std::size_t l = 0; l < trees[0].leaves().size(); ++l) {
+        const KdLeaf &a = trees[i].leaves()[l], &b = trees[0].leaves()[l];
+        ASSERT_EQ(a.node, b.node);
+        ASSERT_EQ(a.first, b.first);
+        ASSERT_EQ(a.count, b.count);
+        ASSERT_EQ(a.depth, b.depth);
+        ASSERT_EQ(a.cell.lo, b.cell.lo);
+        ASSERT_EQ(a.cell.hi, b.cell.hi);
+        ASSERT_EQ(a.tight.lo, b.tight.lo);
+        ASSERT_EQ(a.tight.hi, b.tight.hi);
+      }
+      EXPECT_EQ(trees[i].stats().sah_cost, trees[0].stats().sah_cost);
+    }
   }
 }
 
@@ -318,6 +338,13 @@ TEST(KdTreeConfig, PresetsAndDepthRule) {
   EXPECT_EQ(pbrt.intersection_cost, 80);
   EXPECT_EQ(pbrt.traversal_cost, 1);
   EXPECT_EQ(pbrt.empty_bonus, 0.5f);
+  // paper: pbrt's costs, no empty-space bonus, nodes of up to 12 triangles are leaves
+  // (docs/DECISIONS.md, "paper preset").
+  const KdTreeConfig paper = kdtree_preset("paper");
+  EXPECT_EQ(paper.intersection_cost, 80);
+  EXPECT_EQ(paper.traversal_cost, 1);
+  EXPECT_EQ(paper.empty_bonus, 0.0f);
+  EXPECT_EQ(paper.leaf_triangles, 12);
   try {
     kdtree_preset("fast");
     FAIL();

@@ -22,8 +22,13 @@ struct Preset {
 
 // pbrt-v3 (KdTreeAccel): isectCost 80, traversalCost 1, emptyBonus 0.5, maxPrims 1.
 // Wald & Havran 2006: K_T 15, K_I 20, empty-cut bonus 0.8 (their lambda).
-// "default" is the faster of the two for rendering (docs/BENCHMARKS.md); "paper" gives about
-// the paper's leaf-to-triangle ratios (Table 3) for comparing LVB at its granularity.
+// "default" is the faster of the two for rendering (docs/BENCHMARKS.md). "paper" gives about
+// the paper's leaf-to-triangle ratios (Table 3: 3,617 leaves / 10,125 triangles for the
+// bunny, 30,660 / 102,142 for the kitchen, 34,509 / 71,581 for robots) so LVB can be compared
+// at its granularity: pbrt's costs without an empty-space bonus, and nodes of up to 12
+// triangles kept as leaves. Without the bonus the SAH stops cutting off empty slabs, and
+// the leaf count follows the 12-triangle threshold on all three scenes (bunny.aff 0.361,
+// kitchen 0.298, robots 0.459 leaves per triangle; docs/DECISIONS.md, "paper preset").
 KdTreeConfig make(float traversal, float intersection, float bonus, bool bonus_all, int leaf_triangles) {
   KdTreeConfig c;
   c.traversal_cost = traversal;
@@ -38,7 +43,7 @@ const Preset kPresets[] = {
     {"default", make(15, 20, 0.2f, true, 0)},
     {"wald-havran", make(15, 20, 0.2f, true, 0)},
     {"pbrt", make(1, 80, 0.5f, false, 1)},
-    {"paper", make(1, 80, 0.5f, false, 3)},
+    {"paper", make(1, 80, 0.0f, false, 12)},
 };
 
 }  // namespace
