@@ -3,12 +3,13 @@
 // at the root and kept sorted by filtering, and only the triangles that straddle a split are
 // clipped again, sorted and merged in.
 //
-// Memory is what this build spends its time on besides the SAH sweep, so: one event buffer
-// per node (kdtree_events.h), per-thread scratch for the straddling triangles, and the nodes
-// written directly in their final layout (kdtree_subtree.h).
+// Memory is what this build spends its time on besides the SAH sweep and clipping, so:
+// 8-byte events in one buffer per node (kdtree_events.h); subtrees below the parallel
+// threshold keep their events in per-thread buffers reused depth by depth; and the nodes
+// are written directly in their final layout (kdtree_subtree.h). The tree does not depend
+// on the thread count (docs/DECISIONS.md, "kd-tree build").
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
