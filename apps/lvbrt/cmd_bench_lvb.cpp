@@ -1,7 +1,10 @@
 // `lvbrt bench lvb SCENE`: the shadow pass with LVB culling off, paper and exact against
-// Embree's rtcOccluded1, on the shadow tests a render makes, in one run (issue 5).
+// Embree's rtcOccluded1, on the shadow tests a render makes, in one run (issue 5). Each pass
+// works as the renderer's shadow phase does: per chunk of consecutive tests (about a tile's),
+// decide, gather the rays to trace, trace them with one batch call of the engine.
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
@@ -20,6 +23,7 @@
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/render/lvb_shadow_policy.h"
+#include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/shadow_workload.h"
 
 namespace lvbrt::cli {
@@ -42,15 +46,47 @@ struct PassTime {
   double seconds = 0;    ///< best of the repeats
 };
 
-// Best wall time of `answer(i)` for i in [0, n), in parallel; answers land in `blocked`.
-template <class Answer>
-double best_parallel_seconds(int repeats, std::size_t n, std::vector<std::uint8_t>& blocked, Answer&& answer) {
-  blocked.assign(n, 0);
+// About the shadow tests of one 16x16 tile with a few lights.
+constexpr std::size_t kChunk = 1024;
+
+/// Per-thread buffers of a chunk: the rays handed to the engine and its answers.
+struct ChunkScratch {
+  std::vector<Ray> rays;
+  std::vector<std::uint8_t> blocked;
+  std::vector<std::uint32_t> slots;  // test index (in the chunk) of each gathered ray
+};
+
+// Best wall time over `repeats` of answering tests [0, n) chunk by chunk, in parallel.
+// `decide(i, ray)` returns 0 or 1 for a test answered without a full ray, or 2 after putting
+// the ray to trace in `ray`; the gathered rays go to `engine` in one batch call per chunk.
+template <class Engine, class Decide>
+double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::vector<std::uint8_t>& answers,
+                         Decide&& decide) {
+  answers.assign(n, 0);
+  tbb::enumerable_thread_specific<ChunkScratch> scratch;
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     Stopwatch clock;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) blocked[i] = answer(i);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kChunk), [&](const tbb::blocked_range<std::size_t>& range) {
+      ChunkScratch& s = scratch.local();
+      for (std::size_t begin = range.begin(); begin < range.end(); begin += kChunk) {
+        const std::size_t end = std::min(range.end(), begin + kChunk);
+        s.rays.clear();
+        s.slots.clear();
+        Ray ray;
+        for (std::size_t i = begin; i < end; ++i) {
+          const int d = decide(i, ray);
+          if (d == 2) {
+            s.rays.push_back(ray);
+            s.slots.push_back(static_cast<std::uint32_t>(i - begin));
+          } else {
+            answers[i] = static_cast<std::uint8_t>(d);
+          }
+        }
+        s.blocked.resize(s.rays.size());
+        engine.occluded(std::span<const Ray>(s.rays), std::span<std::uint8_t>(s.blocked));
+        for (std::size_t j = 0; j < s.slots.size(); ++j) answers[begin + s.slots[j]] = s.blocked[j];
+      }
     });
     best = std::min(best, clock.seconds());
   }
@@ -78,43 +114,45 @@ void run_bench_lvb(const BenchLvbArgs& args) {
   RenderOptions options;
   options.max_depth = args.max_depth;
   const std::vector<ShadowTest> tests = record_shadow_tests(scene, tree, options);
-  std::vector<std::size_t> bit_one;  // the tests LVB still traces in full
-  for (std::size_t i = 0; i < tests.size(); ++i)
-    if (bits.table.bit(tests[i].query.leaf, tests[i].query.light)) bit_one.push_back(i);
+  std::size_t bit_one = 0;  // the tests LVB still traces in full
+  for (const ShadowTest& t : tests) bit_one += bits.table.bit(t.query.leaf, t.query.light) ? 1 : 0;
   const std::size_t n = tests.size();
 
+  const KdTreeEngine kd(tree);
+  const EmbreeEngine embree_engine(embree);
+  const auto trace_all = [&](std::size_t i, Ray& ray) {
+    ray = tests[i].ray;
+    return 2;
+  };
+  const auto trace_bit_one = [&](std::size_t i, Ray& ray) {
+    ray = tests[i].ray;
+    return bits.table.bit(tests[i].query.leaf, tests[i].query.light) ? 2 : 0;
+  };
   std::vector<PassTime> passes;
   std::vector<std::uint8_t> off, paper, exact, scratch;
-  passes.push_back({"kd-tree, LVB off", n, best_parallel_seconds(args.repeats, n, off, [&](std::size_t i) {
-                      return tree.occluded(tests[i].ray);
-                    })});
-  const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& blocked) {
+  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, trace_all)});
+  const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& answers) {
     const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
-    return best_parallel_seconds(args.repeats, n, blocked, [&](std::size_t i) {
-      Ray ray = tests[i].ray;
+    return best_pass_seconds(args.repeats, n, kd, answers, [&](std::size_t i, Ray& ray) {
+      ray = tests[i].ray;
       switch (policy.decide(tests[i].query, ray)) {
-        case ShadowDecision::kTrace: return tree.occluded(ray);
-        case ShadowDecision::kOccluded: return true;
+        case ShadowDecision::kTrace: return 2;
+        case ShadowDecision::kOccluded: return 1;
         case ShadowDecision::kLit: break;
       }
-      return false;
+      return 0;
     });
   };
-  passes.push_back({"kd-tree, LVB paper", bit_one.size(), with_policy(LvbMode::kPaper, paper)});
-  passes.push_back({"kd-tree, LVB exact", bit_one.size(), with_policy(LvbMode::kExact, exact)});
-  passes.push_back({"Embree, all rays", n, best_parallel_seconds(args.repeats, n, scratch, [&](std::size_t i) {
-                      return embree.occluded(tests[i].ray);
-                    })});
+  passes.push_back({"kd-tree, LVB paper", bit_one, with_policy(LvbMode::kPaper, paper)});
+  passes.push_back({"kd-tree, LVB exact", bit_one, with_policy(LvbMode::kExact, exact)});
+  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, trace_all)});
   const std::size_t embree_differences = count_differences(off, scratch);
-  passes.push_back({"Embree, bit-1 rays", bit_one.size(),
-                    best_parallel_seconds(args.repeats, bit_one.size(), scratch, [&](std::size_t i) {
-                      return embree.occluded(tests[bit_one[i]].ray);
-                    })});
+  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, trace_bit_one)});
   const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
   if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
 
   const double base = passes[0].seconds, peer = passes[3].seconds;
-  const double culled = n ? 1.0 - double(bit_one.size()) / double(n) : 0.0;
+  const double culled = n ? 1.0 - double(bit_one) / double(n) : 0.0;
   if (args.json) {
     nlohmann::json j = {{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
                         {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
