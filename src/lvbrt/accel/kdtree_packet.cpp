@@ -324,23 +324,7 @@ struct ClosestHitLeaves {
       const std::uint32_t tri = indices[i];
       const unsigned hit = wray.test(triangles[tri], lanes, best_t, rays, t, u, v);
       for_each_lane(hit, [&](int l) {
-        const Ray& ray = *rays[l];
-        ClosestHitState& state = states[l];
-        RayHit& best = state.best;
-        const TriangleHit h{t[l], u[l], v[l]};
-        const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
-        const bool same = h.t == best.t && tri == best.triangle;
-        if (!closer && !(same && !state.confirmed)) return;
-        const Vec3f p = ray.org + ray.dir * h.t;
-        const bool here = inside_widened(cell, p, tree.confirm_tolerance());
-        if (same && !here) return;
-        best.t = h.t;
-        best.u = h.u;
-        best.v = h.v;
-        best.triangle = tri;
-        best.leaf = leaf;
-        state.confirmed = here;
-        best_t[l] = h.t;
+        if (states[l].offer(tree, *rays[l], TriangleHit{t[l], u[l], v[l]}, tri, leaf, cell)) best_t[l] = t[l];
       });
     }
     return VMask{};

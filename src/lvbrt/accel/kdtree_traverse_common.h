@@ -69,34 +69,41 @@ struct ClosestHitState {
   RayHit best;
   bool confirmed = false;
   explicit ClosestHitState(const Ray& ray) { best.t = ray.tmax; }
-};
 
-// Tests one leaf's triangles for the closest hit. Ties in t go to the lower triangle index;
-// the recorded leaf is the first visited leaf whose cell holds the hit point.
-inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node,
-                                ClosestHitState& state) {
-  const KdNode& n = tree.nodes()[node];
-  const std::uint32_t leaf = tree.leaf_id(node);
-  const std::uint32_t* indices = tree.triangle_indices().data();
-  const TriangleVertices* triangles = tree.triangles().data();
-  RayHit& best = state.best;
-  const std::uint32_t end = n.first_triangle() + n.triangle_count();
-  for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
-    const std::uint32_t tri = indices[i];
-    TriangleHit h;
-    if (!intersect_watertight(wray, triangles[tri], ray.tmin, best.t, h)) continue;
+  /// Offers hit `h` of triangle `tri`, found in leaf `leaf` whose cell is `cell`; returns
+  /// whether it became the best. Ties in t go to the lower triangle index; the recorded leaf
+  /// is the first visited leaf whose cell holds the hit point.
+  bool offer(const KdTree& tree, const Ray& ray, const TriangleHit& h, std::uint32_t tri, std::uint32_t leaf,
+             const Aabbf& cell) {
     const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
     const bool same = h.t == best.t && tri == best.triangle;
-    if (!closer && !(same && !state.confirmed)) continue;
+    if (!closer && !(same && !confirmed)) return false;
     const Vec3f p = ray.org + ray.dir * h.t;
-    const bool here = inside_widened(tree.leaves()[leaf].cell, p, tree.confirm_tolerance());
-    if (same && !here) continue;  // already recorded elsewhere; this leaf is no better
+    const bool here = inside_widened(cell, p, tree.confirm_tolerance());
+    if (same && !here) return false;  // already recorded elsewhere; this leaf is no better
     best.t = h.t;
     best.u = h.u;
     best.v = h.v;
     best.triangle = tri;
     best.leaf = leaf;
-    state.confirmed = here;
+    confirmed = here;
+    return true;
+  }
+};
+
+// Tests one leaf's triangles for the closest hit (ClosestHitState::offer).
+inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node,
+                                ClosestHitState& state) {
+  const KdNode& n = tree.nodes()[node];
+  const std::uint32_t leaf = tree.leaf_id(node);
+  const Aabbf& cell = tree.leaves()[leaf].cell;
+  const std::uint32_t* indices = tree.triangle_indices().data();
+  const TriangleVertices* triangles = tree.triangles().data();
+  const std::uint32_t end = n.first_triangle() + n.triangle_count();
+  for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
+    const std::uint32_t tri = indices[i];
+    TriangleHit h;
+    if (intersect_watertight(wray, triangles[tri], ray.tmin, state.best.t, h)) state.offer(tree, ray, h, tri, leaf, cell);
   }
   // No early exit here: leaf intervals overlap by the rounding allowance, so a later leaf may
   // still hold a hit a few ulps closer; the traversal skips every node whose interval starts
