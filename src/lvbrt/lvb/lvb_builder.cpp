@@ -38,21 +38,22 @@ bool blocked_reference(const KdTree& tree, const std::vector<std::uint32_t>& non
   return false;
 }
 
-// Walks the tree against the shaft, pruning subtrees whose cell misses it. A leaf's box lies
-// inside every ancestor cell and both tests are monotone in the box, so this finds a blocker
-// exactly when the reference loop does.
-bool blocked_hierarchical(const KdTree& tree, std::uint32_t self, const Shaft& shaft, LvbBounds bounds,
-                          LvbLightStats& stats) {
-  struct Entry {
-    std::uint32_t node;
-    Aabbf cell;
-  };
-  Entry stack[128];
+struct SubtreeEntry {
+  std::uint32_t node;
+  Aabbf cell;
+};
+
+// Whether a non-empty leaf other than `self` in the subtree `root` may block: the walk prunes
+// subtrees whose cell misses the shaft. A leaf's box lies inside every ancestor cell and both
+// tests are monotone in the box, so no blocker is pruned away.
+bool subtree_blocks(const KdTree& tree, SubtreeEntry root, std::uint32_t self, const Shaft& shaft, LvbBounds bounds,
+                    LvbLightStats& stats) {
+  SubtreeEntry stack[128];
   int sp = 0;
-  stack[sp++] = {0, tree.bounds()};
+  stack[sp++] = root;
   const auto& nodes = tree.nodes();
   while (sp > 0) {
-    const Entry e = stack[--sp];
+    const SubtreeEntry e = stack[--sp];
     const Aabbd cell = to_double(e.cell);
     if (!shaft.candidate(cell) || !shaft.may_intersect(cell)) continue;
     const KdNode& n = nodes[e.node];
@@ -64,7 +65,7 @@ bool blocked_hierarchical(const KdTree& tree, std::uint32_t self, const Shaft& s
       if (shaft.candidate(box) && shaft.may_intersect(box)) return true;
       continue;
     }
-    Entry below{e.node + 1, e.cell}, above{n.above_child(), e.cell};
+    SubtreeEntry below{e.node + 1, e.cell}, above{n.above_child(), e.cell};
     below.cell.hi[n.axis()] = n.split();
     above.cell.lo[n.axis()] = n.split();
     stack[sp++] = above;
@@ -72,6 +73,34 @@ bool blocked_hierarchical(const KdTree& tree, std::uint32_t self, const Shaft& s
   }
   return false;
 }
+
+/// The subtrees beside the path from the root to a leaf, nearest first: together with the
+/// leaf they cover the whole tree once. Blockers are most often the leaf's neighbours, which
+/// these reach first.
+class SiblingSubtrees {
+ public:
+  SiblingSubtrees(const KdTree& tree, const KdLeaf& leaf) {
+    SubtreeEntry at{0, tree.bounds()};
+    const Vec3f centre = leaf.cell.center();
+    while (!tree.nodes()[at.node].is_leaf()) {
+      const KdNode& n = tree.nodes()[at.node];
+      SubtreeEntry below{at.node + 1, at.cell}, above{n.above_child(), at.cell};
+      below.cell.hi[n.axis()] = n.split();
+      above.cell.lo[n.axis()] = n.split();
+      const bool go_above = centre[n.axis()] >= n.split();
+      siblings_.push_back(go_above ? below : above);
+      at = go_above ? above : below;
+    }
+    // A flat cell's centre can sit on an ancestor's split and lead elsewhere: then search all.
+    if (at.node != leaf.node) siblings_.assign(1, SubtreeEntry{0, tree.bounds()});
+  }
+  /// Nearest first (deepest sibling first).
+  auto begin() const { return siblings_.rbegin(); }
+  auto end() const { return siblings_.rend(); }
+
+ private:
+  std::vector<SubtreeEntry> siblings_;
+};
 
 }  // namespace
 
@@ -109,6 +138,12 @@ LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const L
     for (std::size_t i = range.begin(); i < range.end(); ++i) {
       const std::uint32_t id = nonempty[i];
       const Aabbd box = box_of(leaves[id], options.bounds);
+      const SiblingSubtrees siblings(tree, leaves[id]);
+      const auto blocked_hierarchical = [&](const Shaft& shaft, LvbLightStats& s) {
+        for (const SubtreeEntry& subtree : siblings)
+          if (subtree_blocks(tree, subtree, id, shaft, options.bounds, s)) return true;
+        return false;
+      };
       for (std::size_t l = 0; l < lights.size(); ++l) {
         LvbLightStats& s = c.per_light[l];
         const Shaft shaft(lights[l], box, result.margin);
@@ -117,7 +152,7 @@ LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const L
         if (!shaft.light_inside())
           blocked = options.method == LvbMethod::kReference
                         ? blocked_reference(tree, nonempty, id, shaft, options.bounds, s)
-                        : blocked_hierarchical(tree, id, shaft, options.bounds, s);
+                        : blocked_hierarchical(shaft, s);
         result.table.set(id, l, blocked);  // rows are per leaf: no two threads share a word
         s.culled_leaves += !blocked;
       }
