@@ -70,9 +70,9 @@ struct TileScratch {
   std::vector<RayHit> hits;
   std::vector<ShadowJob> shadows;
   std::vector<Rgb> accum;
-  std::vector<LightTestTally> map;  // per tile pixel, when the light-test map is on
-  std::vector<Ray> rays;                // one bounce's rays, or the shadow rays to trace, as a batch
-  std::vector<std::uint8_t> blocked;    // the shadow batch's answers
+  std::vector<LightTestTally> map;    // per tile pixel, when the light-test map is on
+  std::vector<Ray> rays;              // one bounce's rays, or the shadow rays to trace, as a batch
+  std::vector<std::uint8_t> blocked;  // the shadow batch's answers
 };
 
 inline double since(std::chrono::steady_clock::time_point& last) {
