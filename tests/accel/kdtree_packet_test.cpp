@@ -10,27 +10,16 @@
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/accel/kdtree_packet.h"
 
+#include "support/random_geometry.h"
+
 namespace lvbrt {
 namespace {
 
 using kd_detail::kPacketWidth;
 
-struct Rng {
-  std::mt19937_64 gen;
-  explicit Rng(std::uint64_t seed) : gen(seed) {}
-  float uniform(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(gen); }
-  Vec3f point(float lo, float hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
-};
-
-std::vector<TriangleVertices> random_soup(std::size_t n, std::uint64_t seed, float size) {
-  Rng rng(seed);
-  std::vector<TriangleVertices> tris;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3f c = rng.point(-1, 1);
-    tris.push_back({c + rng.point(-size, size), c + rng.point(-size, size), c + rng.point(-size, size)});
-  }
-  return tris;
-}
+using testing::random_rays;
+using testing::random_soup;
+using testing::Rng;
 
 // A flat grid of n x n squares (two triangles each) in the plane z = 0: shared edges and
 // vertices, every triangle in one plane.
@@ -157,17 +146,6 @@ std::vector<Ray> shadow_rays_of(const KdTree& tree, std::span<const Ray> primary
   return rays;
 }
 
-std::vector<Ray> random_segments(std::size_t n, std::uint64_t seed) {
-  Rng rng(seed);
-  std::vector<Ray> rays(n);
-  for (Ray& r : rays) {
-    r.org = rng.point(-1.5f, 1.5f);
-    r.dir = rng.point(-1.5f, 1.5f) - r.org;
-    r.tmax = rng.uniform(0, 1) < 0.5f ? 1.0f : std::numeric_limits<float>::infinity();
-  }
-  return rays;
-}
-
 TEST(KdTreePacket, RandomSoupCameraShadowAndRandomRays) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const KdTree tree = KdTree::build(random_soup(3000, seed, 0.15f));
@@ -175,7 +153,7 @@ TEST(KdTreePacket, RandomSoupCameraShadowAndRandomRays) {
     expect_same_as_single(tree, camera, seed);
     const Vec3f lights[] = {{2.0f, 2.5f, -2.0f}, {-0.3f, 0.2f, 0.1f}};
     expect_same_as_single(tree, shadow_rays_of(tree, camera, lights), seed);
-    expect_same_as_single(tree, random_segments(4000, seed), seed);
+    expect_same_as_single(tree, random_rays(4000, seed), seed);
   }
 }
 

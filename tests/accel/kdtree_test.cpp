@@ -9,6 +9,8 @@
 #include "lvbrt/accel/clip.h"
 #include "lvbrt/base/error.h"
 
+#include "support/random_geometry.h"
+
 namespace lvbrt {
 namespace {
 
@@ -19,34 +21,9 @@ constexpr std::size_t kRayScale = 1;
 constexpr std::size_t kRayScale = 8;
 #endif
 
-struct Rng {
-  std::mt19937_64 gen;
-  explicit Rng(std::uint64_t seed) : gen(seed) {}
-  float uniform(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(gen); }
-  Vec3f point(float lo, float hi) { return {uniform(lo, hi), uniform(lo, hi), uniform(lo, hi)}; }
-};
-
-std::vector<TriangleVertices> random_soup(std::size_t n, std::uint64_t seed, float size = 0.2f) {
-  Rng rng(seed);
-  std::vector<TriangleVertices> tris;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3f c = rng.point(-1, 1);
-    tris.push_back({c + rng.point(-size, size), c + rng.point(-size, size), c + rng.point(-size, size)});
-  }
-  return tris;
-}
-
-std::vector<Ray> random_rays(std::size_t n, std::uint64_t seed) {
-  Rng rng(seed);
-  std::vector<Ray> rays(n);
-  for (Ray& r : rays) {
-    r.org = rng.point(-1.5f, 1.5f);
-    r.dir = rng.point(-1.5f, 1.5f) - r.org;
-    r.tmin = 0;
-    r.tmax = rng.uniform(0, 1) < 0.5f ? 1.0f : std::numeric_limits<float>::infinity();
-  }
-  return rays;
-}
+using testing::random_rays;
+using testing::random_soup;
+using testing::Rng;
 
 // Reference: every triangle, nearest t, ties to the lower index.
 RayHit brute_force(std::span<const TriangleVertices> tris, const Ray& ray) {
