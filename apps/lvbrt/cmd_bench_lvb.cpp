@@ -57,8 +57,8 @@ struct ChunkScratch {
 };
 
 // Best wall time over `repeats` of answering tests [0, n) chunk by chunk, in parallel.
-// `decide(i, ray)` returns 0 or 1 for a test answered without a full ray, or 2 after putting
-// the ray to trace in `ray`; the gathered rays go to `engine` in one batch call per chunk.
+// `decide(i, ray)` answers test i as a shadow policy does (kTrace: trace `ray`); the rays to
+// trace go to `engine` in one batch call per chunk.
 template <class Engine, class Decide>
 double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::vector<std::uint8_t>& answers,
                          Decide&& decide) {
@@ -75,12 +75,12 @@ double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::
         s.slots.clear();
         Ray ray;
         for (std::size_t i = begin; i < end; ++i) {
-          const int d = decide(i, ray);
-          if (d == 2) {
+          const ShadowDecision d = decide(i, ray);
+          if (d == ShadowDecision::kTrace) {
             s.rays.push_back(ray);
             s.slots.push_back(static_cast<std::uint32_t>(i - begin));
           } else {
-            answers[i] = static_cast<std::uint8_t>(d);
+            answers[i] = d == ShadowDecision::kOccluded ? 1 : 0;
           }
         }
         s.blocked.resize(s.rays.size());
@@ -122,11 +122,11 @@ void run_bench_lvb(const BenchLvbArgs& args) {
   const EmbreeEngine embree_engine(embree);
   const auto trace_all = [&](std::size_t i, Ray& ray) {
     ray = tests[i].ray;
-    return 2;
+    return ShadowDecision::kTrace;
   };
   const auto trace_bit_one = [&](std::size_t i, Ray& ray) {
     ray = tests[i].ray;
-    return bits.table.bit(tests[i].query.leaf, tests[i].query.light) ? 2 : 0;
+    return bits.table.bit(tests[i].query.leaf, tests[i].query.light) ? ShadowDecision::kTrace : ShadowDecision::kLit;
   };
   std::vector<PassTime> passes;
   std::vector<std::uint8_t> off, paper, exact, scratch;
@@ -135,12 +135,7 @@ void run_bench_lvb(const BenchLvbArgs& args) {
     const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
     return best_pass_seconds(args.repeats, n, kd, answers, [&](std::size_t i, Ray& ray) {
       ray = tests[i].ray;
-      switch (policy.decide(tests[i].query, ray)) {
-        case ShadowDecision::kTrace: return 2;
-        case ShadowDecision::kOccluded: return 1;
-        case ShadowDecision::kLit: break;
-      }
-      return 0;
+      return policy.decide(tests[i].query, ray);
     });
   };
   passes.push_back({"kd-tree, LVB paper", bit_one, with_policy(LvbMode::kPaper, paper)});
