@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <random>
 
 #include "lvbrt/accel/kdtree.h"
@@ -207,6 +208,78 @@ TEST(KdTreePacket, AxisAlignedBoxesAndRaysStartingOnLeafBoundaries) {
   const std::vector<Ray> shadow = shadow_rays_of(tree, camera, lights);
   rays.insert(rays.end(), shadow.begin(), shadow.end());
   expect_same_as_single(tree, rays, 13);
+}
+
+// Degenerate and extreme rays, several of each kind in a row so that the batch queries put
+// them in one packet: zero, tiny and huge directions, NaN and infinite components, empty and
+// inverted intervals, origins far outside. The packet setup (root clip, watertight shear,
+// direction bins) must treat them exactly as the single-ray query does.
+TEST(KdTreePacket, DegenerateRaysInPackets) {
+  const KdTree tree = KdTree::build(random_soup(2000, 17, 0.2f));
+  Rng rng(23);
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<Ray> rays;
+  const auto add_kind = [&](auto&& make) {
+    for (int i = 0; i < 12; ++i) rays.push_back(make());
+  };
+  const auto near_ray = [&](float dir_scale) {
+    Ray r;
+    r.org = rng.point(-0.1f, 0.1f) + Vec3f{0, 0, -2};
+    r.dir = (Vec3f{0.1f, 0.2f, 1.0f} + rng.point(-0.01f, 0.01f)) * dir_scale;
+    return r;
+  };
+  add_kind([&] { return near_ray(1.0f); });
+  add_kind([&] { return near_ray(1e-30f); });
+  add_kind([&] { return near_ray(1e-38f); });  // subnormal-sized components
+  add_kind([&] { return near_ray(1e30f); });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.dir = {0, 0, 0};
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.dir.x = 0;  // parallel to x planes
+    r.dir.y = 0;
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.dir.y = nan;
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.dir.z = inf;
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.org.x = nan;
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.tmin = 2.5f, r.tmax = 1.0f;  // inverted interval
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.tmin = r.tmax = 2.0f;  // a single point
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(1.0f);
+    r.org = r.org * 1e6f;  // far outside, pointing past the scene
+    return r;
+  });
+  add_kind([&] {
+    Ray r = near_ray(-1.0f);
+    r.org = {0, 0, 2};
+    r.tmax = inf;
+    return r;
+  });
+  expect_same_as_single(tree, rays, 29);
 }
 
 TEST(KdTreePacket, PartialPacketsAndEmptyTree) {

@@ -88,27 +88,53 @@ struct PacketRays {
   VMask valid;    // lanes whose ray enters the tree
 };
 
+// The lanes' root intervals: root_interval() (kdtree_traverse_common.h) for all lanes at once,
+// with the same float operations in the same order, so every interval is bit-identical.
 PacketRays load_packet(const KdTree& tree, std::span<const Ray* const> rays) {
   PacketRays p{};
+  VFloat tmin, tmax;
+  VMask used;
   for (int i = 0; i < W; ++i) {
-    p.valid[i] = 0;
-    p.t0[i] = 0;
-    p.t1[i] = 0;
     // Unused lanes copy lane 0's ray so that their arithmetic stays tame; they are never active.
-    const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
-    const Vec3f inv = inverse_direction(ray);
+    const bool in_use = i < static_cast<int>(rays.size());
+    const Ray& ray = *rays[in_use ? i : 0];
     for (int k = 0; k < 3; ++k) {
       p.org[k][i] = ray.org[k];
       p.dir[k][i] = ray.dir[k];
-      p.inv[k][i] = inv[k];
     }
-    float t0, t1;
-    if (i < static_cast<int>(rays.size()) && root_interval(tree, ray, inv, t0, t1)) {
-      p.valid[i] = -1;
-      p.t0[i] = t0;
-      p.t1[i] = t1;
-    }
+    tmin[i] = ray.tmin;
+    tmax[i] = ray.tmax;
+    used[i] = in_use ? -1 : 0;
   }
+  const VFloat one = splat(1.0f), zero = splat(0.0f);
+  for (int k = 0; k < 3; ++k) p.inv[k] = one / p.dir[k];
+  p.valid = VMask{};
+  p.t0 = zero;
+  p.t1 = zero;
+  const Aabbf& box = tree.bounds();
+  if (tree.nodes().empty() || box.empty()) return p;
+  // clip_to_box: t0 and t1 only move inwards, so checking t0 > t1 after every axis, as the
+  // scalar code does before returning early, leaves the same lanes valid.
+  VFloat t0 = tmin, t1 = tmax;
+  VMask ok = used;
+  VFloat scale = zero;  // box_scale
+  for (int k = 0; k < 3; ++k) {
+    const VFloat lo = splat(box.lo[k]), hi = splat(box.hi[k]);
+    const VFloat o = p.org[k], inv = p.inv[k];
+    const VMask parallel = p.dir[k] == zero;
+    const VFloat a = (lo - o) * inv, b = (hi - o) * inv;
+    const VMask swapped = a > b;
+    const VFloat near = swapped ? b : a, far = swapped ? a : b;
+    t0 = parallel ? t0 : vmax(t0, near);
+    t1 = parallel ? t1 : vmin(t1, far);
+    ok &= parallel ? ~((o < lo) | (o > hi)) : ~(t0 > t1);
+    const VFloat magnitude = vmax(vmax(vabs(lo), vabs(hi)), vabs(o));
+    scale = parallel ? scale : vmax(scale, magnitude * vabs(inv));
+  }
+  const VFloat slack = splat(kTimeTolerance) * (vabs(t0) + vabs(t1) + scale);
+  p.valid = ok;
+  p.t0 = ok ? vmax(tmin, t0 - slack) : zero;
+  p.t1 = ok ? t1 + slack : zero;
   return p;
 }
 
@@ -197,9 +223,14 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
       }
     } else if (live && n.triangle_count() != 0) {
       finished |= leaves.visit(node, lane_bits(active));
+      if (!any(p.valid & ~finished)) return dropped;  // every lane has its answer
     }
-    if (sp == 0) return dropped;
-    --sp;
+    // Pop the next entry with a lane still to serve; entries whose lanes have all finished
+    // are dropped here without loading their node.
+    do {
+      if (sp == 0) return dropped;
+      --sp;
+    } while (!any(stack[sp].active & ~finished));
     node = stack[sp].node;
     active = stack[sp].active;
     t0 = stack[sp].t0;
@@ -224,18 +255,24 @@ struct PacketWatertight {
   VMask kx, ky, kz;
   VFloat sx, sy, sz;
   VFloat tmin;
-  std::array<WatertightRay, W> scalar;
 
-  explicit PacketWatertight(std::span<const Ray* const> rays)
-      : scalar(make_lanes<WatertightRay>(rays)) {
-    for (int i = 0; i < W; ++i) {
-      const Ray& ray = *rays[i < static_cast<int>(rays.size()) ? i : 0];
-      const WatertightRay& w = scalar[i];
-      for (int k = 0; k < 3; ++k) org[k][i] = w.org[k];
-      kx[i] = w.kx, ky[i] = w.ky, kz[i] = w.kz;
-      sx[i] = w.sx, sy[i] = w.sy, sz[i] = w.sz;
-      tmin[i] = ray.tmin;
-    }
+  // WatertightRay's constructor for all lanes (same comparisons, same divisions).
+  PacketWatertight(const PacketRays& p, std::span<const Ray* const> rays) {
+    for (int k = 0; k < 3; ++k) org[k] = p.org[k];
+    for (int i = 0; i < W; ++i) tmin[i] = rays[i < static_cast<int>(rays.size()) ? i : 0]->tmin;
+    const VFloat ax = vabs(p.dir[0]), ay = vabs(p.dir[1]), az = vabs(p.dir[2]);
+    const VMask zero{}, one = zero + 1, two = zero + 2;
+    kz = ax > ay ? (ax > az ? zero : two) : (ay > az ? one : two);
+    kx = kz == two ? zero : kz + 1;
+    ky = kx == two ? zero : kx + 1;
+    const VFloat dz = pick(p.dir, kz);
+    const VMask flip = dz < splat(0.0f);
+    const VMask swapped_x = flip ? ky : kx;
+    ky = flip ? kx : ky;
+    kx = swapped_x;
+    sx = pick(p.dir, kx) / dz;
+    sy = pick(p.dir, ky) / dz;
+    sz = splat(1.0f) / dz;
   }
 
   static VFloat pick(const VFloat (&v)[3], VMask k) { return k == 0 ? v[0] : (k == 1 ? v[1] : v[2]); }
@@ -267,7 +304,7 @@ struct PacketWatertight {
     v_out = w * inv_det;
     for_each_lane(exact, [&](int i) {
       TriangleHit h;
-      if (!intersect_watertight(scalar[i], tri, rays[i]->tmin, tmax[i], h)) return;
+      if (!intersect_watertight(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], h)) return;
       hits |= 1u << i;
       t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v;
     });
@@ -335,7 +372,7 @@ struct ClosestHitLeaves {
 
 void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
   const PacketRays p = load_packet(tree, rays);
-  const PacketWatertight wray(rays);
+  const PacketWatertight wray(p, rays);
   VFloat tmax = splat(0.0f);
   for (std::size_t i = 0; i < rays.size(); ++i) tmax[i] = rays[i]->tmax;
   AnyHitLeaves leaves{tree, rays, wray, tmax};
@@ -345,7 +382,7 @@ void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::
 
 void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits) {
   const PacketRays p = load_packet(tree, rays);
-  const PacketWatertight wray(rays);
+  const PacketWatertight wray(p, rays);
   std::array<ClosestHitState, W> states = make_lanes<ClosestHitState>(rays);
   VFloat best_t = splat(0.0f);
   for (int i = 0; i < W; ++i) best_t[i] = states[i].best.t;
@@ -364,40 +401,65 @@ void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std:
 
 namespace {
 
-// Direction bin of a ray: octant and a coarse grid over the unit direction. Rays of one bin
-// are close enough in direction to share most of their walk.
+// Direction bin of a ray: a coarse grid over the direction scaled to the unit cube (its largest
+// component +-1). Rays of one bin are close enough in direction to share most of their walk.
+constexpr std::uint32_t kBinBits = 15;
+constexpr std::uint32_t kUngrouped = 1u << kBinBits;  // after every bin: traced one at a time
+
 std::uint32_t direction_bin(const Ray& ray) {
-  const float len = std::sqrt(ray.dir.x * ray.dir.x + ray.dir.y * ray.dir.y + ray.dir.z * ray.dir.z);
-  if (!(len > 0.0f) || !std::isfinite(len)) return 0xffffffffu;  // never grouped
+  const Vec3f& d = ray.dir;
+  // Catches NaN and infinite components (and overflow, which only costs grouping).
+  if (!std::isfinite(d.x + d.y + d.z)) return kUngrouped;
+  const float largest = std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)});
+  if (!(largest >= 1e-30f)) return kUngrouped;  // keeps 16 / largest finite
+  const float scale = 16.0f / largest;
   std::uint32_t bin = 0;
   for (int k = 0; k < 3; ++k) {
-    const float c = ray.dir[k] / len;
-    const int q = std::clamp(static_cast<int>((c + 1.0f) * 16.0f), 0, 31);
-    bin = bin << 6 | (c < 0.0f ? 32u : 0u) | static_cast<std::uint32_t>(q);
+    const int q = std::clamp(static_cast<int>(d[k] * scale + 16.0f), 0, 31);
+    bin = bin << 5 | static_cast<std::uint32_t>(q);
   }
   return bin;
 }
 
 constexpr std::size_t kMinPacketRays = 4;  // smaller groups are cheaper one ray at a time
 constexpr std::size_t kChunk = 1024;
+constexpr std::uint32_t kIndexBits = 10;
+static_assert(kChunk <= (1u << kIndexBits) && kBinBits + 1 + kIndexBits <= 32, "keys are 32-bit");
+
+// Sorts 32-bit keys (bin above the chunk-local index) by their bin with a stable two-pass
+// radix sort; the indices were in order, so they stay in order within a bin.
+void sort_by_bin(std::uint32_t* keys, std::uint32_t* scratch, std::size_t n) {
+  constexpr int kDigitBits = (kBinBits + 2) / 2;
+  static_assert(2 * kDigitBits >= kBinBits + 1, "two digits cover the bin and the ungrouped flag");
+  for (int pass = 0; pass < 2; ++pass) {
+    const int shift = kIndexBits + pass * kDigitBits;
+    std::array<std::uint32_t, (1u << kDigitBits) + 1> start{};
+    for (std::size_t i = 0; i < n; ++i) ++start[((keys[i] >> shift) & ((1u << kDigitBits) - 1)) + 1];
+    for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+    for (std::size_t i = 0; i < n; ++i) scratch[start[(keys[i] >> shift) & ((1u << kDigitBits) - 1)]++] = keys[i];
+    std::copy(scratch, scratch + n, keys);
+  }
+}
 
 // Sorts the chunk's rays by direction bin (stable, so image order survives within a bin) and
-// calls trace(group) for runs of up to W rays of one bin, single(i) for stragglers.
+// calls packet(group) for runs of up to W rays of one bin, single(i) for stragglers.
 template <class Packet, class Single>
 void for_each_group(std::span<const Ray> rays, std::size_t begin, std::size_t end, Packet&& packet, Single&& single) {
-  std::vector<std::uint64_t> keys(end - begin);
-  for (std::size_t i = begin; i < end; ++i) keys[i - begin] = std::uint64_t(direction_bin(rays[i])) << 32 | i;
-  std::sort(keys.begin(), keys.end());
+  std::array<std::uint32_t, kChunk> keys, scratch;
+  const std::size_t n = end - begin;
+  for (std::size_t i = 0; i < n; ++i) keys[i] = direction_bin(rays[begin + i]) << kIndexBits | static_cast<std::uint32_t>(i);
+  sort_by_bin(keys.data(), scratch.data(), n);
+  const auto ray_index = [&](std::size_t j) { return begin + (keys[j] & ((1u << kIndexBits) - 1)); };
   std::size_t g = 0;
-  while (g < keys.size()) {
-    const std::uint32_t bin = static_cast<std::uint32_t>(keys[g] >> 32);
+  while (g < n) {
+    const std::uint32_t bin = keys[g] >> kIndexBits;
     std::size_t e = g + 1;
-    while (e < keys.size() && e - g < W && static_cast<std::uint32_t>(keys[e] >> 32) == bin) ++e;
-    if (bin == 0xffffffffu || e - g < kMinPacketRays) {
-      for (std::size_t j = g; j < e; ++j) single(static_cast<std::size_t>(keys[j] & 0xffffffffu));
+    while (e < n && e - g < W && keys[e] >> kIndexBits == bin) ++e;
+    if (bin == kUngrouped || e - g < kMinPacketRays) {
+      for (std::size_t j = g; j < e; ++j) single(ray_index(j));
     } else {
       std::array<std::size_t, W> idx{};
-      for (std::size_t j = g; j < e; ++j) idx[j - g] = static_cast<std::size_t>(keys[j] & 0xffffffffu);
+      for (std::size_t j = g; j < e; ++j) idx[j - g] = ray_index(j);
       packet(std::span<const std::size_t>(idx.data(), e - g));
     }
     g = e;
