@@ -138,6 +138,8 @@ PacketRays load_packet(const KdTree& tree, std::span<const Ray* const> rays) {
   return p;
 }
 
+bool is_empty_leaf(const KdNode& n) { return n.is_leaf() && n.triangle_count() == 0; }
+
 struct PacketEntry {
   VFloat t0, t1;
   VMask active;
@@ -185,10 +187,14 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
       const VFloat second_t0 = split_both ? vmax(t0, t_split - tol) : t0;
       VMask want_below = below_first ? want_first : want_second;
       VMask want_above = below_first ? want_second : want_first;
+      // Entering an empty leaf changes nothing, so no lane enters one. The below child is the
+      // next node in memory, so looking at it costs no cache miss; an empty above child is
+      // caught when it is popped.
+      if (is_empty_leaf(nodes[node + 1])) want_below = VMask{};
       const VFloat below_t0 = below_first ? t0 : second_t0, below_t1 = below_first ? first_t1 : t1;
       const VFloat above_t0 = below_first ? second_t0 : t0, above_t1 = below_first ? t1 : first_t1;
       // Order: that of the lanes that want both children (of all active lanes if none does).
-      const VMask both = want_first & want_second;
+      const VMask both = want_below & want_above;
       const unsigned both_bits = lane_bits(both), below_bits = lane_bits(below_first);
       const unsigned voters = both_bits ? both_bits : lane_bits(active);
       const bool below_goes_first = 2 * std::popcount(voters & below_bits) >= std::popcount(voters);
@@ -225,12 +231,12 @@ VMask traverse_packet(const KdTree& tree, const PacketRays& p, Leaves& leaves) {
       finished |= leaves.visit(node, lane_bits(active));
       if (!any(p.valid & ~finished)) return dropped;  // every lane has its answer
     }
-    // Pop the next entry with a lane still to serve; entries whose lanes have all finished
-    // are dropped here without loading their node.
+    // Pop the next entry with a lane still to serve and something to test; entries whose
+    // lanes have all finished are dropped without loading their node.
     do {
       if (sp == 0) return dropped;
       --sp;
-    } while (!any(stack[sp].active & ~finished));
+    } while (!any(stack[sp].active & ~finished) || is_empty_leaf(nodes[stack[sp].node]));
     node = stack[sp].node;
     active = stack[sp].active;
     t0 = stack[sp].t0;
