@@ -29,7 +29,7 @@ nlohmann::json accel_json(const KdTree& tree, const std::string& preset) {
           {"config",
            {{"traversal_cost", c.traversal_cost}, {"intersection_cost", c.intersection_cost},
             {"empty_bonus", c.empty_bonus}, {"bonus_includes_traversal", c.bonus_includes_traversal},
-            {"max_depth", c.depth_limit(s.triangles)}, {"leaf_triangles", c.leaf_triangles},
+            {"max_depth", c.depth_limit(s.triangles)}, {"depth_base", c.depth_base}, {"leaf_triangles", c.leaf_triangles},
             {"max_leaf_triangles", c.max_leaf_triangles}, {"bad_refine_limit", c.bad_refine_limit}}},
           {"nodes", s.nodes},
           {"leaves", s.leaves},

@@ -10,7 +10,8 @@ void add_kd_options(CLI::App& cmd, KdArgs& args) {
   group->add_option("--kd-traversal-cost", args.traversal_cost, "SAH cost of a traversal step")->check(CLI::PositiveNumber);
   group->add_option("--kd-intersection-cost", args.intersection_cost, "SAH cost of a triangle test")->check(CLI::PositiveNumber);
   group->add_option("--kd-empty-bonus", args.empty_bonus, "SAH bonus for cutting off empty space (0..1)")->check(CLI::Range(0.0, 1.0));
-  group->add_option("--kd-max-depth", args.max_depth, "Maximum depth (0: 8 + 1.3 log2 N)")->check(CLI::Range(0, 60));
+  group->add_option("--kd-max-depth", args.max_depth, "Maximum depth (0: depth base + 1.3 log2 N)")->check(CLI::Range(0, 60));
+  group->add_option("--kd-depth-base", args.depth_base, "Constant of the depth rule (pbrt: 8; preset default: 0)")->check(CLI::Range(-20.0, 40.0));
   group->add_option("--kd-leaf-triangles", args.leaf_triangles, "Nodes with at most this many triangles become leaves")->check(CLI::Range(0, 1 << 20));
   group->add_option("--kd-max-leaf-triangles", args.max_leaf_triangles, "Split leaves larger than this")->check(CLI::Range(1, 1 << 20));
   group->add_option("--kd-bad-refines", args.bad_refine_limit, "Tolerated non-improving splits per path")->check(CLI::Range(0, 64));
@@ -22,6 +23,7 @@ KdTreeConfig kd_config(const KdArgs& args) {
   if (args.intersection_cost) c.intersection_cost = *args.intersection_cost;
   if (args.empty_bonus) c.empty_bonus = *args.empty_bonus;
   if (args.max_depth) c.max_depth = *args.max_depth;
+  if (args.depth_base) c.depth_base = *args.depth_base;
   if (args.leaf_triangles) c.leaf_triangles = *args.leaf_triangles;
   if (args.max_leaf_triangles) c.max_leaf_triangles = *args.max_leaf_triangles;
   if (args.bad_refine_limit) c.bad_refine_limit = *args.bad_refine_limit;

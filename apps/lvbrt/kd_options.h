@@ -12,7 +12,7 @@ namespace lvbrt::cli {
 
 struct KdArgs {
   std::string preset = "default";
-  std::optional<float> traversal_cost, intersection_cost, empty_bonus;
+  std::optional<float> traversal_cost, intersection_cost, empty_bonus, depth_base;
   std::optional<int> max_depth, leaf_triangles, max_leaf_triangles, bad_refine_limit;
 };
 

@@ -311,6 +311,13 @@ TEST(KdTreeConfig, PresetsAndDepthRule) {
   KdTreeConfig fixed;
   fixed.max_depth = 12;
   EXPECT_EQ(fixed.depth_limit(1 << 20), 12);
+  // default: Wald-Havran's costs with the depth rule 0 + 1.3 log2 N (docs/DECISIONS.md).
+  const KdTreeConfig def = kdtree_preset("default");
+  EXPECT_EQ(def.traversal_cost, 15);
+  EXPECT_EQ(def.intersection_cost, 20);
+  EXPECT_EQ(def.depth_limit(1 << 20), 26);  // lround(1.3 * 20)
+  EXPECT_EQ(def.depth_limit(110520), 22);   // kitchen
+  EXPECT_EQ(kdtree_preset("wald-havran").depth_limit(1 << 20), 34);
   const KdTreeConfig pbrt = kdtree_preset("pbrt");
   EXPECT_EQ(pbrt.intersection_cost, 80);
   EXPECT_EQ(pbrt.traversal_cost, 1);

@@ -16,8 +16,12 @@ struct KdTreeConfig {
   /// cost (bonus_includes_traversal).
   float empty_bonus = 0.2f;
   bool bonus_includes_traversal = true;
-  /// Maximum leaf depth; 0 means 8 + 1.3·log2(N) (pbrt's rule), capped at 60.
+  /// Maximum leaf depth; 0 means depth_base + 1.3·log2(N), capped at 60.
   int max_depth = 0;
+  /// The constant of the depth rule: 8 is pbrt's 8 + 1.3·log2(N). The `default` preset uses
+  /// 0, since with Wald–Havran's costs the SAH keeps cutting empty corners off clipped
+  /// triangles down to the limit (docs/DECISIONS.md, "kd-tree depth").
+  float depth_base = 8;
   /// Nodes with at most this many triangles become leaves without consulting the SAH
   /// (pbrt's maxPrims); 0 leaves the decision to the SAH.
   int leaf_triangles = 0;
