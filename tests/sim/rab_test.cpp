@@ -42,11 +42,12 @@ class Owner final : public Component {
   Owner(L1Cache& l1, std::vector<std::pair<Cycle, std::uint64_t>> script)
       : Component("owner", l1.clock()), l1_(l1), script_(std::move(script)) {
     l1.responses().set_consumer(this);
+    l1.retries().set_consumer(this);
   }
   void tick(Cycle now) override {
     now_ = now;
+    while (l1_.retries().ready(now)) l1_.retries().pop(), blocked_ = false, ++retries;
     auto& q = l1_.responses();
-    while (q.ready(now) && q.front() == kRetryToken) q.pop(), blocked_ = false, ++retries;
     if (q.ready(now)) {
       const std::uint32_t t = q.pop();
       ++answers[t], answer_cycle[t] = now;
@@ -63,7 +64,7 @@ class Owner final : public Component {
     ++next_;
   }
   Cycle next_active() const override {
-    Cycle n = l1_.responses().next_ready();
+    Cycle n = std::min(l1_.responses().next_ready(), l1_.retries().next_ready());
     if (!blocked_ && next_ < script_.size()) n = std::min(n, std::max(script_[next_].first, now_ + 1));
     return n;
   }

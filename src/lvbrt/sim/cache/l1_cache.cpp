@@ -24,8 +24,8 @@ std::uint32_t log2u(std::uint32_t v) {
 }  // namespace
 
 // Queue sizes follow from the buffer: every row sends one request and gets one fill, and
-// at most rows x rays_per_row tokens (plus one retry notice) can be waiting for the owner,
-// so none of these queues can overflow.
+// at most rows x rays_per_row tokens (and one retry notice per Stall) can be waiting for the
+// owner, so none of these queues can overflow.
 L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, CacheCounters counters, Cycle hop_latency)
     : Component(std::move(name), clock),
       config_(config),
@@ -35,7 +35,8 @@ L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, Ca
       rab_(config.rab_rows, config.rays_per_row),
       requests_(config.rab_rows, hop_latency),
       fills_(config.rab_rows, 1),
-      responses_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1) {
+      responses_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1),
+      retries_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1) {
   fills_.set_consumer(this);
 }
 
@@ -49,6 +50,13 @@ AccessResult L1Cache::access(std::uint64_t addr, std::uint32_t token, Cycle now)
   if (row >= 0) {
     if (rab_.add_waiter(row, token)) {
       ++*c_.accesses, ++*c_.merged_misses;
+      // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
+      // is replayed right after the row's last queued one, which moves the row's end.
+      if (row == replaying_) {
+        ++replay_end_;
+        responses_.push_ready(replay_end_ + 1, rab_.pop_waiter(row));
+        ++*c_.replays;
+      }
       return AccessResult::kMergedMiss;
     }
   } else if ((row = rab_.allocate(line)) >= 0) {
@@ -66,11 +74,22 @@ void L1Cache::notify_retry(Cycle now) {
   if (!stalled_) return;
   stalled_ = false;
   *c_.stall_cycles += now + 1 - stall_since_;  // the retry happens next cycle
-  responses_.push(now, kRetryToken);
+  retries_.push(now, 0);
+}
+
+// Replaying one waiter per cycle from `first` is fixed once the row starts, so all its tokens
+// are queued now with the cycles the per-cycle replay would give them.
+void L1Cache::start_replay(int row, Cycle first) {
+  replaying_ = row;
+  const std::uint32_t n = rab_.waiting(row);
+  assert(n > 0 && responses_.size() + n <= responses_.capacity());
+  for (std::uint32_t i = 0; i < n; ++i) responses_.push_ready(first + i + 1, rab_.pop_waiter(row));
+  *c_.replays += n;
+  replay_end_ = first + n - 1;
+  note_progress();
 }
 
 void L1Cache::tick(Cycle now) {
-  now_ = now;
   // Step 1: install at most one arriving line and queue its row for replay.
   if (fills_.ready(now)) {
     const std::uint64_t line = fills_.pop();
@@ -81,32 +100,35 @@ void L1Cache::tick(Cycle now) {
     replay_.push_back(row);
     notify_retry(now);  // the line is present now: a refused lookup may hit
   }
-  // Step 2: replay one parked requester; a drained row is freed.
-  if (!replay_.empty()) {
-    const int row = replay_.front();
-    assert(responses_.can_push());
-    responses_.push(now, rab_.pop_waiter(row));
-    ++*c_.replays;
-    note_progress();
-    if (rab_.waiting(row) == 0) {
-      rab_.release(row);
+  // Step 2: a filled row starts replaying when none is; the replaying row is freed with its
+  // last replay and the next filled row starts in the following cycle.
+  if (replaying_ < 0 && !replay_.empty()) {
+    start_replay(replay_.front(), now);
+    replay_.pop_front();
+  }
+  if (replaying_ >= 0 && replay_end_ == now) {
+    rab_.release(replaying_);
+    replaying_ = -1;
+    notify_retry(now);
+    if (!replay_.empty()) {
+      start_replay(replay_.front(), now + 1);
       replay_.pop_front();
-      notify_retry(now);
     }
   }
 }
 
 Cycle L1Cache::next_active() const {
-  if (!replay_.empty()) return now_ + 1;
-  return fills_.next_ready();
+  const Cycle fill = fills_.next_ready();
+  return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
 }
 
 bool L1Cache::busy() const {
-  return rab_.in_use() != 0 || !requests_.empty() || !fills_.empty() || !responses_.empty();
+  return rab_.in_use() != 0 || !requests_.empty() || !fills_.empty() || !responses_.empty() || !retries_.empty();
 }
 
 void L1Cache::dump(std::ostream& os) const {
-  os << "rab rows " << rab_.in_use() << "/" << rab_.entries() << ", replaying " << replay_.size() << ", requests "
+  os << "rab rows " << rab_.in_use() << "/" << rab_.entries() << ", replaying " << replay_.size() + (replaying_ >= 0)
+     << ", requests "
      << requests_.size() << ", fills " << fills_.size() << ", responses " << responses_.size()
      << (stalled_ ? ", owner stalled" : "");
 }

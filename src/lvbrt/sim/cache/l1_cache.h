@@ -4,6 +4,10 @@
 // misses to that line join the row without a new request, and when the line arrives the
 // row's requesters are replayed one per cycle. The unit never blocks on a miss; it is told
 // Stall when the row or the buffer is full and is sent a retry notice when that may change.
+//
+// A row's replay is scheduled as a whole when it starts: its tokens go onto the response
+// queue at once, ready one cycle apart, so the L1 is ticked only when a line arrives and
+// when a row's last replay frees it, not once per replayed requester.
 
 #include <cstdint>
 #include <deque>
@@ -22,9 +26,6 @@ namespace lvbrt::sim {
 enum class AccessResult : std::uint8_t { kHit, kMiss, kMergedMiss, kStall };
 const char* access_result_name(AccessResult r);
 
-/// Token sent on the response queue after a Stall, when a retry may succeed.
-inline constexpr std::uint32_t kRetryToken = 0xffffffffu;
-
 class L1Cache final : public Component {
  public:
   /// `hop_latency`: cycles for a request to reach the L2 (>= 1).
@@ -33,7 +34,7 @@ class L1Cache final : public Component {
   /// One lookup by the owning unit in cycle `now` (at most one per cycle). A hit's data is
   /// ready at now + hit_latency; Miss and MergedMiss park `token`, which comes back on
   /// responses() when the line arrives; Stall changes nothing except the stall counters and
-  /// promises a kRetryToken on responses() once a retry may succeed.
+  /// promises a notice on retries() once a retry may succeed.
   AccessResult access(std::uint64_t addr, std::uint32_t token, Cycle now);
 
   /// Line requests to the L2 (line numbers); the L2 is their consumer.
@@ -41,9 +42,13 @@ class L1Cache final : public Component {
   const TimedQueue<std::uint64_t>& requests() const { return requests_; }
   /// Lines delivered by the L2; this cache is their consumer.
   TimedQueue<std::uint64_t>& fills() { return fills_; }
-  /// Replayed tokens and retry notices for the owner; set the owner with set_consumer().
+  /// Replayed tokens for the owner, one visible per cycle; set the owner with set_consumer().
   TimedQueue<std::uint32_t>& responses() { return responses_; }
   const TimedQueue<std::uint32_t>& responses() const { return responses_; }
+  /// Retry notices after a Stall (the value means nothing); a notice costs the owner no cycle.
+  /// Separate from responses() because a started row's tokens are queued ahead of time.
+  TimedQueue<std::uint8_t>& retries() { return retries_; }
+  const TimedQueue<std::uint8_t>& retries() const { return retries_; }
 
   void tick(Cycle now) override;
   Cycle next_active() const override;
@@ -56,6 +61,7 @@ class L1Cache final : public Component {
 
  private:
   void notify_retry(Cycle now);
+  void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
 
   L1Config config_;
   CacheCounters c_;
@@ -64,10 +70,12 @@ class L1Cache final : public Component {
   MshrFile rab_;
   TimedQueue<std::uint64_t> requests_, fills_;
   TimedQueue<std::uint32_t> responses_;
-  std::deque<int> replay_;  // filled rows, in fill order, each replaying its requesters
+  TimedQueue<std::uint8_t> retries_;
+  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_
+  Cycle replay_end_ = 0;    // cycle of its last replay
   bool stalled_ = false;
   Cycle stall_since_ = 0;
-  Cycle now_ = 0;
 };
 
 }  // namespace lvbrt::sim

@@ -21,6 +21,7 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       options_(options),
       l1_(system.units()),
       responses_(system.units()),
+      retries_(system.units()),
       hit_latency_(system.units()),
       cursor_(system.units(), 0),
       end_(system.units(), 0),
@@ -39,6 +40,8 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
     l1_[u] = &system.l1(u);
     responses_[u] = &l1_[u]->responses();
     responses_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
+    retries_[u] = &l1_[u]->retries();
+    retries_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
     hit_latency_[u] = l1_[u]->config().geometry.hit_latency;
   }
   // Group the entries by requester (a counting sort that keeps file order in each group).
@@ -114,9 +117,10 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 }
 
 void TraceReplay::visit(std::size_t r, Cycle now) {
-  TimedQueue<std::uint32_t>& q = *responses_[r];
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
-  while (q.ready(now) && q.front() == kRetryToken) q.pop(), blocked_[r] = 0;
+  TimedQueue<std::uint8_t>& retry = *retries_[r];
+  while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
+  TimedQueue<std::uint32_t>& q = *responses_[r];
   if (q.ready(now)) {
     answer(q.pop(), now);
     --outstanding_[r];
@@ -166,7 +170,7 @@ void TraceReplay::tick(Cycle now) {
     for (; due != 0; due &= due - 1) {
       const std::size_t r = base + static_cast<std::size_t>(std::countr_zero(due));
       visit(r, now);
-      due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
+      due_[r] = std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)});
     }
   }
   Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes

@@ -69,6 +69,7 @@ class TraceReplay final : public Component {
   // Per requester (unit index).
   std::vector<L1Cache*> l1_;
   std::vector<TimedQueue<std::uint32_t>*> responses_;
+  std::vector<TimedQueue<std::uint8_t>*> retries_;
   std::vector<Cycle> hit_latency_;
   std::vector<std::uint32_t> cursor_, end_;  // positions in pending_
   std::vector<std::uint32_t> outstanding_;
