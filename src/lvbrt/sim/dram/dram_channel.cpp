@@ -113,6 +113,7 @@ void DramChannel::assign_idle_banks() {
 }
 
 void DramChannel::update_bank(std::uint32_t b) {
+  stale_ = true;
   const Bank& bank = banks_[b];
   if (bank.current < 0) {
     bank_ready_[b] = kNever;
@@ -138,6 +139,12 @@ void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
   limit[kStepActivate] = act_ok_;
   if (t_.tFAW && acts_ >= 4)  // faw_pos_: oldest of the last four ACTs
     limit[kStepActivate] = std::max(limit[kStepActivate], faw_[faw_pos_] + t_.tFAW);
+}
+
+void DramChannel::refresh_next_command() {
+  if (!stale_) return;
+  next_command_ = next_command();
+  stale_ = false;
 }
 
 Cycle DramChannel::next_command() const {
@@ -175,6 +182,7 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
 void DramChannel::column(Cycle c, std::uint32_t b) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
+  stale_ = true;  // the channel's column limits move even when the bank's step does not
   if (r.write) {
     bank.pre_ok = std::max(bank.pre_ok, c + d_.tWTP);
     rd_ok_ = std::max(rd_ok_, c + d_.tWTR);
@@ -283,8 +291,8 @@ void DramChannel::update_next(Cycle c) {
     n = std::min(n, std::max(refresh_due_, cmd_ok_));
   }
   if (!(refresh_on_ && c >= refresh_due_)) {
-    const Cycle cmd = next_command();
-    if (cmd != kNever) n = std::min(n, std::max(cmd, cmd_ok_));
+    refresh_next_command();
+    if (next_command_ != kNever) n = std::min(n, std::max(next_command_, cmd_ok_));
   }
   next_ = std::max(n, c + 1);
 }
@@ -297,7 +305,10 @@ bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
     returns_.erase(returns_.begin());
   }
   accept_arrivals(c);
-  const bool freed = issue(c);
+  // issue() finds a legal bank exactly when c >= next_command(), so a tick that only
+  // accepted arrivals or reported completions skips it (refresh has its own schedule).
+  refresh_next_command();
+  const bool freed = (refresh_on_ && c >= refresh_due_) || c >= next_command_ ? issue(c) : false;
   update_next(c);
   return freed;
 }

@@ -93,6 +93,7 @@ class DramChannel {
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
   void channel_limits(Cycle (&limit)[kSteps]) const;  // channel-level earliest cycle per step
   Cycle next_command() const;  // earliest cycle any bank's next command is legal, kNever if none
+  void refresh_next_command();  // recomputes next_command_ after a state change
   bool refresh_step(Cycle c);
   void update_next(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
@@ -123,6 +124,11 @@ class DramChannel {
   Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
   std::uint32_t faw_pos_ = 0, acts_ = 0;
   Cycle refresh_due_ = kNever;
+  // next_command() as of the last bank or channel-limit change (commands, assignments): a
+  // tick in which no command can issue (only arrivals or completions) skips issue() and the
+  // per-bank minimum. stale_ marks a change not yet folded in.
+  Cycle next_command_ = kNever;
+  bool stale_ = false;
   Cycle next_ = kNever;
   std::vector<CommandRecord>* log_ = nullptr;
 };
