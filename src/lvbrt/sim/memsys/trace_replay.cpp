@@ -78,12 +78,12 @@ std::uint32_t TraceReplay::new_token(std::uint32_t position, Cycle issued) {
   if (free_tokens_.empty()) {
     t = static_cast<std::uint32_t>(token_issued_.size());
     token_issued_.push_back(issued);
-    token_position_.push_back(position);
+    if (options_.record_entries) token_position_.push_back(position);
   } else {
     t = free_tokens_.back();
     free_tokens_.pop_back();
     token_issued_[t] = issued;
-    token_position_[t] = position;
+    if (options_.record_entries) token_position_[t] = position;
   }
   return t;
 }
@@ -101,7 +101,9 @@ void TraceReplay::answer_entry(std::uint32_t position, Cycle issued, Cycle now) 
 }
 
 void TraceReplay::answer(std::uint32_t token, Cycle now) {
-  answer_entry(token_position_[token], token_issued_[token], now);
+  // Only the per-entry records need the position; not storing it otherwise keeps the token
+  // pool (thousands in flight on a streaming trace) smaller in the host cache.
+  answer_entry(options_.record_entries ? token_position_[token] : 0, token_issued_[token], now);
   free_tokens_.push_back(token);
 }
 

@@ -78,7 +78,7 @@ class TraceReplay final : public Component {
   // All entries grouped by requester, each group in file order.
   std::unique_ptr<Pending[]> pending_;
   std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
-  // In-flight tokens: issue cycle and position, with a free list.
+  // In-flight tokens: issue cycle and (record_entries only) position, with a free list.
   std::vector<Cycle> token_issued_;
   std::vector<std::uint32_t> token_position_, free_tokens_;
   // Per trace entry (record_entries only).
