@@ -28,6 +28,7 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       outstanding_(system.units(), 0),
       blocked_(system.units(), 0),
       due_(system.units(), kNever),
+      answering_until_(system.units(), 0),
       issued_(system.stats().counter("requests.issued", "trace entries accepted by an L1")),
       answered_count_(system.stats().counter("requests.answered", "trace entries answered")),
       hits_(system.stats().counter("requests.hits", "entries that hit in L1 at their first lookup")),
@@ -122,11 +123,21 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
+  if (now < answering_until_[r]) return;  // still answering a run taken earlier
   TimedQueue<std::uint32_t>& q = *responses_[r];
   if (q.ready(now)) {
-    answer(q.pop(), now);
-    --outstanding_[r];
-    --in_flight_;
+    // Answers have priority over new input and are taken one per cycle, so the queued tokens
+    // that are ready by their turn (a replayed row: one cycle apart) are answered in the
+    // following cycles whatever else happens; take that whole run now, each at its own cycle.
+    // A token queued later lands behind the run, so nothing can overtake it.
+    Cycle at = now;
+    do {
+      answer(q.pop(), at++);
+      --outstanding_[r];
+      --in_flight_;
+    } while (q.ready(at));
+    answering_until_[r] = at;
+    last_answer_ = std::max(last_answer_, at - 1);
     return;
   }
   if (blocked_[r] || cursor_[r] == end_[r]) return;
@@ -172,12 +183,19 @@ void TraceReplay::tick(Cycle now) {
     for (; due != 0; due &= due - 1) {
       const std::size_t r = base + static_cast<std::size_t>(std::countr_zero(due));
       visit(r, now);
-      due_[r] = std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)});
+      due_[r] = std::max(answering_until_[r],
+                         std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)}));
     }
   }
   Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes
   for (const Cycle d : due_) next = std::min(next, d);
+  // done() waits for the cycle of the last answer taken ahead; the engine must step there.
+  if (answered_ == trace_.size() && last_answer_ > now) next = std::min(next, last_answer_);
   next_ = next;
+}
+
+bool TraceReplay::done() const {
+  return answered_ == trace_.size() && system_.engine().now() >= clock().ps(last_answer_);
 }
 
 bool TraceReplay::busy() const { return in_flight_ != 0; }

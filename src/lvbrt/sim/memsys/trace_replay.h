@@ -43,7 +43,9 @@ class TraceReplay final : public Component {
   void dump(std::ostream& os) const override;
   void on_input(std::uint32_t requester, Cycle ready) override;
 
-  bool done() const { return answered_ == trace_.size(); }
+  /// Every entry answered, and simulated time has reached the last answer's cycle (a run of
+  /// replayed answers is taken when its first one is due).
+  bool done() const;
   std::uint64_t answered() const { return answered_; }
   /// How many times each entry was answered (conservation: all ones at the end; record_entries only).
   const std::vector<std::uint8_t>& answer_counts() const { return answers_; }
@@ -75,6 +77,7 @@ class TraceReplay final : public Component {
   std::vector<std::uint32_t> outstanding_;
   std::vector<std::uint8_t> blocked_;        // stalled: waits for the L1's retry notice
   std::vector<Cycle> due_;                   // earliest cycle with possible work
+  std::vector<Cycle> answering_until_;       // busy with answers taken ahead until this cycle
   // All entries grouped by requester, each group in file order.
   std::unique_ptr<Pending[]> pending_;
   std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
@@ -86,6 +89,7 @@ class TraceReplay final : public Component {
   std::vector<Cycle> answer_cycle_;
   std::vector<AccessResult> outcomes_;
   std::uint64_t answered_ = 0, in_flight_ = 0;
+  Cycle last_answer_ = 0;  // latest cycle of an answer taken from a response queue
   Cycle next_ = kNever;
   std::uint64_t &issued_, &answered_count_, &hits_, &misses_, &merged_, &stalls_;
   Histogram& latency_;
