@@ -21,12 +21,14 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       options_(options),
       l1_(system.units()),
       responses_(system.units()),
+      retries_(system.units()),
       hit_latency_(system.units()),
       cursor_(system.units(), 0),
       end_(system.units(), 0),
       outstanding_(system.units(), 0),
       blocked_(system.units(), 0),
       due_(system.units(), kNever),
+      answering_until_(system.units(), 0),
       issued_(system.stats().counter("requests.issued", "trace entries accepted by an L1")),
       answered_count_(system.stats().counter("requests.answered", "trace entries answered")),
       hits_(system.stats().counter("requests.hits", "entries that hit in L1 at their first lookup")),
@@ -39,6 +41,8 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
     l1_[u] = &system.l1(u);
     responses_[u] = &l1_[u]->responses();
     responses_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
+    retries_[u] = &l1_[u]->retries();
+    retries_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
     hit_latency_[u] = l1_[u]->config().geometry.hit_latency;
   }
   // Group the entries by requester (a counting sort that keeps file order in each group).
@@ -75,12 +79,12 @@ std::uint32_t TraceReplay::new_token(std::uint32_t position, Cycle issued) {
   if (free_tokens_.empty()) {
     t = static_cast<std::uint32_t>(token_issued_.size());
     token_issued_.push_back(issued);
-    token_position_.push_back(position);
+    if (options_.record_entries) token_position_.push_back(position);
   } else {
     t = free_tokens_.back();
     free_tokens_.pop_back();
     token_issued_[t] = issued;
-    token_position_[t] = position;
+    if (options_.record_entries) token_position_[t] = position;
   }
   return t;
 }
@@ -98,7 +102,9 @@ void TraceReplay::answer_entry(std::uint32_t position, Cycle issued, Cycle now) 
 }
 
 void TraceReplay::answer(std::uint32_t token, Cycle now) {
-  answer_entry(token_position_[token], token_issued_[token], now);
+  // Only the per-entry records need the position; not storing it otherwise keeps the token
+  // pool (thousands in flight on a streaming trace) smaller in the host cache.
+  answer_entry(options_.record_entries ? token_position_[token] : 0, token_issued_[token], now);
   free_tokens_.push_back(token);
 }
 
@@ -114,13 +120,24 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 }
 
 void TraceReplay::visit(std::size_t r, Cycle now) {
-  TimedQueue<std::uint32_t>& q = *responses_[r];
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
-  while (q.ready(now) && q.front() == kRetryToken) q.pop(), blocked_[r] = 0;
+  TimedQueue<std::uint8_t>& retry = *retries_[r];
+  while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
+  if (now < answering_until_[r]) return;  // still answering a run taken earlier
+  TimedQueue<std::uint32_t>& q = *responses_[r];
   if (q.ready(now)) {
-    answer(q.pop(), now);
-    --outstanding_[r];
-    --in_flight_;
+    // Answers have priority over new input and are taken one per cycle, so the queued tokens
+    // that are ready by their turn (a replayed row: one cycle apart) are answered in the
+    // following cycles whatever else happens; take that whole run now, each at its own cycle.
+    // A token queued later lands behind the run, so nothing can overtake it.
+    Cycle at = now;
+    do {
+      answer(q.pop(), at++);
+      --outstanding_[r];
+      --in_flight_;
+    } while (q.ready(at));
+    answering_until_[r] = at;
+    last_answer_ = std::max(last_answer_, at - 1);
     return;
   }
   if (blocked_[r] || cursor_[r] == end_[r]) return;
@@ -166,12 +183,19 @@ void TraceReplay::tick(Cycle now) {
     for (; due != 0; due &= due - 1) {
       const std::size_t r = base + static_cast<std::size_t>(std::countr_zero(due));
       visit(r, now);
-      due_[r] = std::min(responses_[r]->next_ready(), issue_cycle(r, now));
+      due_[r] = std::max(answering_until_[r],
+                         std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)}));
     }
   }
   Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes
   for (const Cycle d : due_) next = std::min(next, d);
+  // done() waits for the cycle of the last answer taken ahead; the engine must step there.
+  if (answered_ == trace_.size() && last_answer_ > now) next = std::min(next, last_answer_);
   next_ = next;
+}
+
+bool TraceReplay::done() const {
+  return answered_ == trace_.size() && system_.engine().now() >= clock().ps(last_answer_);
 }
 
 bool TraceReplay::busy() const { return in_flight_ != 0; }
