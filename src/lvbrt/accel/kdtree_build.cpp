@@ -130,9 +130,7 @@ class KdTreeBuilder {
       max_depth_ = config_.depth_limit(n);
       build(std::move(ev), bounds, 0, 0, top);
     }
-    top.write_to(tree_.nodes_, tree_.leaves_, tree_.indices_);
-    tree_.leaf_of_node_.assign(tree_.nodes_.size(), kNoHit);
-    for (std::uint32_t i = 0; i < tree_.leaves_.size(); ++i) tree_.leaf_of_node_[tree_.leaves_[i].node] = i;
+    top.write_to(tree_.nodes_, tree_.leaves_, tree_.indices_, tree_.leaf_of_node_);
     float max_abs = 0;
     if (!bounds.empty())
       for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, std::abs(bounds.lo[k]), std::abs(bounds.hi[k])});

@@ -21,7 +21,27 @@
 
 #include "lvbrt/accel/kdtree.h"
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace lvbrt::kdbuild {
+
+/// Sizes `v` to n elements, asking first for its memory to be backed by transparent huge
+/// pages where the system allows it (Linux, "madvise" mode). The tree's output arrays are
+/// tens of MB written once; with 4 KiB pages their page faults cost more than writing them
+/// (a fault is expensive in a VM), with 2 MiB pages there are a few dozen.
+template <class T>
+void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(v.data() + n) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors are harmless
+#endif
+  v.resize(n);
+}
 
 /// An append-only array in fixed-size chunks: growing never copies, and memory is touched
 /// only as it is written (page faults from vectors doubling were a large share of the build).
@@ -110,22 +130,29 @@ class SubtreeWriter {
     open_ = false;  // later nodes start a segment whose references are relative to this writer
   }
 
-  /// Copies the nodes, leaves and indices out, with every reference made absolute.
-  void write_to(std::vector<KdNode>& nodes, std::vector<KdLeaf>& leaves, std::vector<std::uint32_t>& indices) const {
+  /// Copies the nodes, leaves and indices out, with every reference made absolute, and
+  /// fills `leaf_of_node` (leaf id of each leaf node, kNoHit for inner nodes).
+  void write_to(std::vector<KdNode>& nodes, std::vector<KdLeaf>& leaves, std::vector<std::uint32_t>& indices,
+                std::vector<std::uint32_t>& leaf_of_node) const {
     std::vector<std::size_t> leaf_start(segments_.size() + 1, 0);
     for (std::size_t i = 0; i < segments_.size(); ++i) leaf_start[i + 1] = leaf_start[i] + segments_[i].leaves.size();
-    nodes.resize(node_count_);
-    indices.resize(index_count_);
-    leaves.resize(leaf_start.back());
+    resize_on_huge_pages(nodes, node_count_);
+    resize_on_huge_pages(indices, index_count_);
+    resize_on_huge_pages(leaves, leaf_start.back());
+    resize_on_huge_pages(leaf_of_node, node_count_);
     // Segments fill disjoint ranges, so they are copied in parallel.
     tbb::parallel_for(std::size_t{0}, segments_.size(), [&](std::size_t i) {
       const Segment& s = segments_[i];
       // References in a segment are relative to the writer it was written in.
       const std::uint32_t node_shift = s.node_start - s.first_node, index_shift = s.index_start - s.first_index;
+      // A segment's leaves are in the order of its leaf nodes.
+      auto leaf_id = static_cast<std::uint32_t>(leaf_start[i]);
       for (std::size_t j = 0; j < s.nodes.size(); ++j) {
         const KdNode& n = s.nodes[j];
-        nodes[s.node_start + j] = n.is_leaf() ? KdNode::leaf(n.first_triangle() + index_shift, n.triangle_count())
-                                              : KdNode::inner(n.axis(), n.split(), n.above_child() + node_shift);
+        const bool is_leaf = n.is_leaf();
+        nodes[s.node_start + j] = is_leaf ? KdNode::leaf(n.first_triangle() + index_shift, n.triangle_count())
+                                          : KdNode::inner(n.axis(), n.split(), n.above_child() + node_shift);
+        leaf_of_node[s.node_start + j] = is_leaf ? leaf_id++ : kNoHit;
       }
       KdLeaf* out = leaves.data() + leaf_start[i];
       s.leaves.copy_to(out);
