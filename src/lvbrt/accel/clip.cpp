@@ -1,38 +1,54 @@
 #include "lvbrt/accel/clip.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <limits>
 
 namespace lvbrt {
 
 std::size_t clip_triangle(const TriangleVertices& tri, const Aabbd& box, std::array<Vec3d, 9>& out) {
+  // Sutherland–Hodgman against the six planes; a convex polygon gains at most one vertex per
+  // plane. The polygon moves between two buffers (no copy back per plane), and a plane with
+  // every vertex inside is skipped: its pass would reproduce the polygon exactly, so results
+  // are bit-identical to clipping against all six, at a fraction of the cost for the build's
+  // typical triangle, which crosses one or two of a cell's planes.
   std::array<Vec3d, 9> buffer;
+  Vec3d* poly = out.data();
+  Vec3d* next = buffer.data();
+  poly[0] = Vec3d(tri.a);
+  poly[1] = Vec3d(tri.b);
+  poly[2] = Vec3d(tri.c);
   std::size_t n = 3;
-  out[0] = Vec3d(tri.a);
-  out[1] = Vec3d(tri.b);
-  out[2] = Vec3d(tri.c);
-  // Sutherland–Hodgman against the six planes; a convex polygon gains at most one vertex per plane.
-  for (int axis = 0; axis < 3 && n > 0; ++axis) {
-    for (int side = 0; side < 2 && n > 0; ++side) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side = 0; side < 2; ++side) {
       const double bound = side == 0 ? box.lo[axis] : box.hi[axis];
-      const auto inside = [&](const Vec3d& p) { return side == 0 ? p[axis] >= bound : p[axis] <= bound; };
+      std::array<bool, 9> inside;
+      std::size_t inside_count = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        inside[i] = side == 0 ? poly[i][axis] >= bound : poly[i][axis] <= bound;
+        inside_count += inside[i];
+      }
+      if (inside_count == n) continue;
+      if (inside_count == 0) return 0;
       std::size_t m = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        const Vec3d& p = out[i];
-        const Vec3d& q = out[(i + 1) % n];
-        const bool pin = inside(p), qin = inside(q);
-        if (pin) buffer[m++] = p;
-        if (pin != qin) {
+        const std::size_t j = i + 1 == n ? 0 : i + 1;
+        const Vec3d& p = poly[i];
+        const Vec3d& q = poly[j];
+        if (inside[i]) next[m++] = p;
+        if (inside[i] != inside[j]) {
           const double s = (bound - p[axis]) / (q[axis] - p[axis]);
           Vec3d x = p + (q - p) * s;
           x[axis] = bound;  // exactly on the plane, whatever the rounding of s
-          buffer[m++] = x;
+          next[m++] = x;
         }
       }
       n = m;
-      for (std::size_t i = 0; i < n; ++i) out[i] = buffer[i];
+      std::swap(poly, next);
     }
   }
+  if (poly != out.data()) std::copy_n(poly, n, out.data());
   return n;
 }
 
