@@ -24,7 +24,7 @@ lvbrt_add_module(io
 
 # accel sees only geometry: it is given triangles, never the scene.
 lvbrt_add_module(accel
-  SOURCES accel/kdtree_build.cpp accel/kdtree_events.h accel/kdtree_subtree.h accel/kdtree_traverse.cpp
+  SOURCES accel/kdtree_build.cpp accel/kdtree_events.h accel/kdtree_memory.h accel/kdtree_subtree.h accel/kdtree_traverse.cpp
           accel/kdtree_packet.cpp accel/kdtree_config.cpp accel/clip.cpp
           accel/embree_scene.cpp accel/kdtree_io.cpp
   DEPENDS geometry

@@ -22,6 +22,7 @@
 #include "lvbrt/accel/clip.h"
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/accel/kdtree_events.h"
+#include "lvbrt/accel/kdtree_memory.h"
 #include "lvbrt/accel/kdtree_subtree.h"
 #include "lvbrt/base/stopwatch.h"
 
@@ -100,32 +101,49 @@ class KdTreeBuilder {
   KdTree run() {
     Stopwatch clock;
     const auto& tris = tree_.triangles_;
-    AxisEvents root;
+    // The root's events are written straight into its buffer: one pass counts them per
+    // axis, a second writes them, and each axis is sorted in place.
+    NodeEvents ev;
     Aabbf bounds;
     std::size_t n = 0;
-    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+    const auto finite_bounds = [&](std::uint32_t i) -> std::optional<Aabbf> {
       const Aabbf b = tris[i].bounds();
-      if (!is_finite(b.lo) || !is_finite(b.hi)) continue;  // never referenced
-      bounds.extend(b);
-      kdbuild::add_events(root, i, b);
-      ++n;
+      if (!is_finite(b.lo) || !is_finite(b.hi)) return std::nullopt;  // never referenced
+      return b;
+    };
+    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+      if (const std::optional<Aabbf> b = finite_bounds(i)) {
+        bounds.extend(*b);
+        for (int k = 0; k < 3; ++k) ev.begin[k + 1] += kdbuild::event_count(*b, k);
+        ++n;
+      }
     }
+    for (int k = 0; k < 3; ++k) ev.begin[k + 1] += ev.begin[k];
     tree_.bounds_ = bounds;
     SubtreeWriter top;
     if (n == 0) {
       emit_leaf(NodeEvents{}, Aabbf{}, 0, top, scratch_.local());
     } else {
-      tbb::parallel_invoke([&] { std::sort(root[0].begin(), root[0].end()); },
-                           [&] { std::sort(root[1].begin(), root[1].end()); },
-                           [&] { std::sort(root[2].begin(), root[2].end()); });
-      NodeEvents ev;
-      ev.events.reserve(root[0].size() + root[1].size() + root[2].size());
-      for (int k = 0; k < 3; ++k) {
-        ev.begin[k] = ev.events.size();
-        ev.events.insert(ev.events.end(), root[k].begin(), root[k].end());
-        std::vector<Event>().swap(root[k]);
+      kdbuild::resize_on_huge_pages(ev.events, ev.begin[3]);
+      std::array<Event*, 3> cursor;
+      for (int k = 0; k < 3; ++k) cursor[k] = ev.events.data() + ev.begin[k];
+      for (std::uint32_t i = 0; i < tris.size(); ++i) {
+        if (const std::optional<Aabbf> b = finite_bounds(i)) {
+          for (int k = 0; k < 3; ++k) {
+            if (kdbuild::event_count(*b, k) == 1) {
+              *cursor[k]++ = Event::make(b->lo[k], i, kPlanar);
+            } else {
+              *cursor[k]++ = Event::make(b->lo[k], i, kStart);
+              *cursor[k]++ = Event::make(b->hi[k], i, kEnd);
+            }
+          }
+        }
       }
-      ev.begin[3] = ev.events.size();
+      const auto sort_axis = [&](int k) {
+        std::vector<Event> scratch;
+        kdbuild::radix_sort_events(std::span<Event>(ev.events).subspan(ev.begin[k], ev.begin[k + 1] - ev.begin[k]), scratch);
+      };
+      tbb::parallel_invoke([&] { sort_axis(0); }, [&] { sort_axis(1); }, [&] { sort_axis(2); });
       ev.triangles = n;
       max_depth_ = config_.depth_limit(n);
       build(std::move(ev), bounds, 0, 0, top);

@@ -2,10 +2,13 @@
 // Build-internal (kdtree_build.cpp): the split-candidate events of the O(N log N) kd-tree
 // build (Wald & Havran 2006, §4) and the per-node lists that hold them.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "lvbrt/geometry/aabb.h"
@@ -31,11 +34,50 @@ struct Event {
 };
 static_assert(sizeof(Event) == 8);
 
+/// Sorts events into Wald–Havran order (operator<) by a radix sort on (position, type),
+/// using `scratch` as the second buffer. For the root's lists (hundreds of thousands of
+/// events), where std::sort was a serial tenth of the build. Events equal under operator<
+/// may come out in another order than std::sort's, which the build does not depend on.
+inline void radix_sort_events(std::span<Event> events, std::vector<Event>& scratch) {
+  // The key orders like operator<: the float's bits made monotone (with -0 taken as +0,
+  // which operator< treats as equal), then the type in the two low bits. 34 bits, so three
+  // passes of 12 bits.
+  const auto key = [](const Event& e) {
+    const float canonical = e.pos + 0.0f;  // -0 + 0 = +0
+    std::uint32_t bits;
+    std::memcpy(&bits, &canonical, sizeof bits);
+    bits = (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+    return (std::uint64_t{bits} << 2) | e.type();
+  };
+  constexpr int kBits = 12, kPasses = 3;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  std::vector<std::array<std::size_t, kBuckets>> counts(kPasses);
+  for (auto& c : counts) c.fill(0);
+  for (const Event& e : events) {
+    const std::uint64_t k = key(e);
+    for (int p = 0; p < kPasses; ++p) ++counts[p][(k >> (p * kBits)) & (kBuckets - 1)];
+  }
+  scratch.resize(events.size());
+  std::span<Event> from = events, to = scratch;
+  for (int p = 0; p < kPasses; ++p) {
+    std::array<std::size_t, kBuckets>& offset = counts[p];
+    if (std::find(offset.begin(), offset.end(), events.size()) != offset.end()) continue;  // one bucket: nothing moves
+    std::size_t sum = 0;
+    for (std::size_t& c : offset) sum += std::exchange(c, sum);
+    for (const Event& e : from) to[offset[(key(e) >> (p * kBits)) & (kBuckets - 1)]++] = e;
+    std::swap(from, to);
+  }
+  if (from.data() != events.data()) std::copy(from.begin(), from.end(), events.begin());
+}
+
 /// Largest triangle index an Event can hold.
 inline constexpr std::size_t kMaxEventTriangle = (std::size_t{1} << 30) - 1;
 
 /// Events being collected per axis, before they are sorted.
 using AxisEvents = std::array<std::vector<Event>, 3>;
+
+/// How many events a triangle with extent `box` has on axis k.
+inline std::size_t event_count(const Aabbf& box, int k) { return box.lo[k] == box.hi[k] ? 1 : 2; }
 
 /// Appends the events of a triangle whose extent in the node is `box`: a planar event on
 /// axes where it is flat, a start and an end elsewhere.

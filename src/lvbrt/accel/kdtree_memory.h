@@ -1,0 +1,30 @@
+#pragma once
+// Build-internal (kd-tree build): large buffers on transparent huge pages.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace lvbrt::kdbuild {
+
+/// Sizes `v` to n elements, asking first for its memory to be backed by transparent huge
+/// pages where the system allows it (Linux, "madvise" mode). The tree's output arrays and
+/// the root's events are megabytes written once; with 4 KiB pages their page faults cost more than writing them
+/// (a fault is expensive in a VM), with 2 MiB pages there are a few dozen.
+template <class T>
+void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(v.data()) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = reinterpret_cast<std::uintptr_t>(v.data() + n) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only: errors are harmless
+#endif
+  v.resize(n);
+}
+
+}  // namespace lvbrt::kdbuild
