@@ -10,7 +10,10 @@
 // on the thread count (docs/DECISIONS.md, "kd-tree build").
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +54,11 @@ struct Split {
   bool planar_left = true;
 };
 
+// Ends the lists of clipped events in partition(): `kSentinel < e` is false for every event
+// (positions are finite).
+constexpr Event kSentinel{std::numeric_limits<float>::infinity(), kStart};
+bool is_sentinel(const Event& e) { return e.pos == kSentinel.pos; }
+
 // Per-thread working memory, kept between nodes so that its vectors are allocated once per
 // thread rather than once per node. Used only by code that does not wait for tasks, so a
 // thread's copy is never used by two nodes at once.
@@ -60,30 +68,36 @@ struct BuildScratch {
   explicit BuildScratch(std::size_t triangle_count) : side(triangle_count, kBoth), levels(64) {}
   std::vector<std::uint8_t> side;  // per triangle; kBoth outside partition()
   std::vector<std::uint32_t> straddling;
+  std::vector<std::pair<Aabbf, Aabbf>> clipped;  // partition_in_parallel(): straddling ones' boxes in the children
   AxisEvents new_left, new_right;  // events of the straddling triangles clipped to each child
   std::vector<std::uint32_t> leaf_triangles;
   std::vector<std::array<NodeEvents, 2>> levels;  // build_sequential(): children per relative depth
 };
 
-// Appends the events of `src` whose triangle lies on one side only to that side's output,
-// merged with that side's sorted `extra` events (on ties, events of `src` first, as
-// std::merge would). One pass serves both children.
-void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t>& side,
-                      const std::vector<Event>& extra_left, const std::vector<Event>& extra_right,
-                      std::vector<Event>& left, std::vector<Event>& right) {
-  std::size_t l = 0, r = 0;
+// Writes the events of `src` whose triangle lies on one side only to that side's output,
+// merged with that side's sorted `extra` events, and returns how many each side got. Each
+// `extra` ends with a sentinel that no event follows (kSentinel). The side of an event is a
+// data-dependent coin flip, so it is not branched on: every event is stored at both cursors
+// and each cursor advances if the event is its side's; hence each output needs room for one
+// event more than it gets. An extra event goes before the first event of `src` that follows
+// it, on either side: `src` is sorted, so that is where a merge would put it.
+std::pair<std::size_t, std::size_t> filter_and_merge(std::span<const Event> src, const std::uint8_t* side,
+                                                     const Event* extra_left, const Event* extra_right,
+                                                     Event* left, Event* right) {
+  Event* l = left;
+  Event* r = right;
   for (const Event& e : src) {
+    while (*extra_left < e) *l++ = *extra_left++;
+    while (*extra_right < e) *r++ = *extra_right++;
     const std::uint8_t s = side[e.tri()];
-    if (s == kLeftOnly) {
-      while (l < extra_left.size() && extra_left[l] < e) left.push_back(extra_left[l++]);
-      left.push_back(e);
-    } else if (s == kRightOnly) {
-      while (r < extra_right.size() && extra_right[r] < e) right.push_back(extra_right[r++]);
-      right.push_back(e);
-    }
+    *l = e;
+    *r = e;
+    l += s == kLeftOnly;
+    r += s == kRightOnly;
   }
-  left.insert(left.end(), extra_left.begin() + static_cast<std::ptrdiff_t>(l), extra_left.end());
-  right.insert(right.end(), extra_right.begin() + static_cast<std::ptrdiff_t>(r), extra_right.end());
+  for (; !is_sentinel(*extra_left); ++extra_left) *l++ = *extra_left;
+  for (; !is_sentinel(*extra_right); ++extra_right) *r++ = *extra_right;
+  return {static_cast<std::size_t>(l - left), static_cast<std::size_t>(r - right)};
 }
 
 }  // namespace
@@ -265,7 +279,10 @@ class KdTreeBuilder {
     if (!split) return emit_leaf(ev, cell, depth, out, scratch_.local());
     const auto [left_cell, right_cell] = child_cells(cell, *split);
     NodeEvents left, right;
-    partition(ev, *split, left_cell, right_cell, left, right, scratch_.local());
+    // Isolated: while this thread waits for the partition's tasks it must not pick up
+    // another node's work, which would use the same per-thread scratch.
+    tbb::this_task_arena::isolate(
+        [&] { partition(ev, *split, left_cell, right_cell, left, right, scratch_.local(), /*in_parallel=*/true); });
     ev.release();  // free the parent's events before descending
 
     const SubtreeWriter::Slot slot = out.reserve_inner();
@@ -297,10 +314,12 @@ class KdTreeBuilder {
   }
 
   // Splits the sorted events into the children's sorted events. Triangles on one side keep
-  // their events; straddling ones are clipped to each child cell and their new events merged in.
-  // `left` and `right` are overwritten (their buffers' capacity is reused).
+  // their events; straddling ones are clipped to each child cell and their new events merged
+  // in. `left` and `right` are overwritten (their buffers' capacity is reused). With
+  // `in_parallel` (large nodes at the top, where cores would otherwise wait) the clipping and
+  // the three axes are spread over tasks; the result is the same either way.
   void partition(const NodeEvents& ev, const Split& split, const Aabbf& left_cell, const Aabbf& right_cell,
-                 NodeEvents& left, NodeEvents& right, BuildScratch& s) const {
+                 NodeEvents& left, NodeEvents& right, BuildScratch& s, bool in_parallel = false) const {
     std::vector<std::uint8_t>& side = s.side;
     const int k = split.axis;
     const std::span<const Event> split_axis = ev.axis(k);
@@ -326,32 +345,63 @@ class KdTreeBuilder {
       s.new_left[a].clear();
       s.new_right[a].clear();
     }
-    for (std::uint32_t t : s.straddling) {
-      const Aabbf lb = clipped_bounds(tree_.triangles_[t], left_cell);
-      const Aabbf rb = clipped_bounds(tree_.triangles_[t], right_cell);
+    const auto add_clipped = [&](std::uint32_t t, const Aabbf& lb, const Aabbf& rb) {
       if (!lb.empty()) kdbuild::add_events(s.new_left, t, lb), ++left_count;
       if (!rb.empty()) kdbuild::add_events(s.new_right, t, rb), ++right_count;
+    };
+    if (in_parallel) {
+      // Clipped in parallel into per-triangle slots, then added in the serial order.
+      s.clipped.resize(s.straddling.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.straddling.size(), 64), [&](const auto& range) {
+        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+          const TriangleVertices& tri = tree_.triangles_[s.straddling[i]];
+          s.clipped[i] = {clipped_bounds(tri, left_cell), clipped_bounds(tri, right_cell)};
+        }
+      });
+      for (std::size_t i = 0; i < s.straddling.size(); ++i) add_clipped(s.straddling[i], s.clipped[i].first, s.clipped[i].second);
+    } else {
+      for (std::uint32_t t : s.straddling)
+        add_clipped(t, clipped_bounds(tree_.triangles_[t], left_cell), clipped_bounds(tree_.triangles_[t], right_cell));
     }
-    // Capacity for all of the parent's events plus the new ones: a bound that needs no
-    // counting pass; only what is written is touched.
-    std::size_t left_bound = ev.events.size(), right_bound = ev.events.size();
+    // Room for each axis: its parent events and new events, plus the one spare slot
+    // filter_and_merge() needs; only what is written is touched.
+    std::array<std::size_t, 4> left_room{}, right_room{};
     for (int a = 0; a < 3; ++a) {
       std::sort(s.new_left[a].begin(), s.new_left[a].end());
       std::sort(s.new_right[a].begin(), s.new_right[a].end());
-      left_bound += s.new_left[a].size();
-      right_bound += s.new_right[a].size();
+      s.new_left[a].push_back(kSentinel);
+      s.new_right[a].push_back(kSentinel);
+      left_room[a + 1] = left_room[a] + ev.axis(a).size() + s.new_left[a].size();
+      right_room[a + 1] = right_room[a] + ev.axis(a).size() + s.new_right[a].size();
     }
-    left.events.clear();
-    right.events.clear();
-    left.events.reserve(left_bound);
-    right.events.reserve(right_bound);
-    for (int a = 0; a < 3; ++a) {
-      left.begin[a] = left.events.size();
-      right.begin[a] = right.events.size();
-      filter_and_merge(ev.axis(a), side, s.new_left[a], s.new_right[a], left.events, right.events);
+    left.events.resize(left_room[3]);
+    right.events.resize(right_room[3]);
+    const auto filter_axis = [&](int a, std::size_t left_at, std::size_t right_at) {
+      return filter_and_merge(ev.axis(a), side.data(), s.new_left[a].data(), s.new_right[a].data(),
+                              left.events.data() + left_at, right.events.data() + right_at);
+    };
+    left.begin[0] = right.begin[0] = 0;
+    if (in_parallel) {
+      // Each axis is written at the start of its room, then moved down behind the previous.
+      std::array<std::pair<std::size_t, std::size_t>, 3> written;
+      tbb::parallel_for(0, 3, [&](int a) { written[a] = filter_axis(a, left_room[a], right_room[a]); });
+      for (int a = 0; a < 3; ++a) {
+        if (a > 0) {  // ranges may overlap, the destination lying below
+          std::copy_n(left.events.begin() + left_room[a], written[a].first, left.events.begin() + left.begin[a]);
+          std::copy_n(right.events.begin() + right_room[a], written[a].second, right.events.begin() + right.begin[a]);
+        }
+        left.begin[a + 1] = left.begin[a] + written[a].first;
+        right.begin[a + 1] = right.begin[a] + written[a].second;
+      }
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        const auto [l, r] = filter_axis(a, left.begin[a], right.begin[a]);
+        left.begin[a + 1] = left.begin[a] + l;
+        right.begin[a + 1] = right.begin[a] + r;
+      }
     }
-    left.begin[3] = left.events.size();
-    right.begin[3] = right.events.size();
+    left.events.resize(left.begin[3]);
+    right.events.resize(right.begin[3]);
     left.triangles = left_count;
     right.triangles = right_count;
     // Reset the marks for the next node partitioned on this thread.

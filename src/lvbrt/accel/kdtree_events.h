@@ -7,7 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <new>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -92,10 +95,34 @@ inline void add_events(AxisEvents& ev, std::uint32_t tri, const Aabbf& box) {
   }
 }
 
+/// Allocator whose value-less construct() leaves the element uninitialised, so that
+/// resize() does not zero a buffer that is about to be written anyway.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// Events of one node, written through pointers after a resize to an upper bound.
+using EventBuffer = std::vector<Event, UninitializedAllocator<Event>>;
+
 /// A node's sorted events on the three axes, in one allocation (axis 0, then 1, then 2):
 /// one buffer per node instead of three halves the allocator's share of the build.
 struct NodeEvents {
-  std::vector<Event> events;
+  EventBuffer events;
   std::array<std::size_t, 4> begin{};  ///< axis k is events[begin[k], begin[k + 1])
   std::size_t triangles = 0;           ///< how many triangles the events are of
 
@@ -103,7 +130,7 @@ struct NodeEvents {
     return std::span<const Event>(events).subspan(begin[k], begin[k + 1] - begin[k]);
   }
   void release() {
-    std::vector<Event>().swap(events);
+    EventBuffer().swap(events);
     begin = {};
     triangles = 0;
   }

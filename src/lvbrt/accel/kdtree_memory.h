@@ -11,12 +11,12 @@
 
 namespace lvbrt::kdbuild {
 
-/// Sizes `v` to n elements, asking first for its memory to be backed by transparent huge
+/// Sizes the vector `v` to n elements, asking first for its memory to be backed by transparent huge
 /// pages where the system allows it (Linux, "madvise" mode). The tree's output arrays and
 /// the root's events are megabytes written once; with 4 KiB pages their page faults cost more than writing them
 /// (a fault is expensive in a VM), with 2 MiB pages there are a few dozen.
-template <class T>
-void resize_on_huge_pages(std::vector<T>& v, std::size_t n) {
+template <class Vector>
+void resize_on_huge_pages(Vector& v, std::size_t n) {
   v.reserve(n);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
