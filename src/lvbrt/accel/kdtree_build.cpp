@@ -134,7 +134,7 @@ class KdTreeBuilder {
     }
     for (int k = 0; k < 3; ++k) ev.begin[k + 1] += ev.begin[k];
     tree_.bounds_ = bounds;
-    SubtreeWriter top;
+    SubtreeWriter top(chunk_pool_);
     if (n == 0) {
       emit_leaf(NodeEvents{}, Aabbf{}, 0, top, scratch_.local());
     } else {
@@ -286,7 +286,7 @@ class KdTreeBuilder {
     ev.release();  // free the parent's events before descending
 
     const SubtreeWriter::Slot slot = out.reserve_inner();
-    SubtreeWriter above;
+    SubtreeWriter above(chunk_pool_);
     tbb::parallel_invoke([&] { build(std::move(left), left_cell, depth + 1, bad_refines, out); },
                          [&] { build(std::move(right), right_cell, depth + 1, bad_refines, above); });
     out.fill_inner(slot, split->axis, split->pos);
@@ -440,6 +440,7 @@ class KdTreeBuilder {
   }
 
   KdTreeConfig config_;
+  kdbuild::ChunkPool chunk_pool_;  // the writers' memory; outlives them (they live in run())
   KdTree tree_;
   int max_depth_ = 0;
   tbb::enumerable_thread_specific<BuildScratch> scratch_;

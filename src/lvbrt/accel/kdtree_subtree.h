@@ -8,12 +8,15 @@
 // are done. Splicing moves segments and shifts two numbers per segment; the nodes themselves
 // are copied (and their references relocated) exactly once, in write_to().
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <span>
 #include <type_traits>
@@ -24,44 +27,81 @@
 
 namespace lvbrt::kdbuild {
 
-/// An append-only array in fixed-size chunks: growing never copies, and memory is touched
-/// only as it is written (page faults from vectors doubling were a large share of the build).
+/// Memory for the chunks of one build's writers: 2 MiB blocks on transparent huge pages,
+/// each thread carving 64 KiB chunks from a block of its own; all freed with the pool. The
+/// written tree is tens of MB, and faulting it in 4 KiB pages cost more than writing it.
+class ChunkPool {
+ public:
+  static constexpr std::size_t kChunkBytes = std::size_t{64} << 10;
+  static constexpr std::size_t kBlockBytes = std::size_t{2} << 20;
+
+  ChunkPool() = default;
+  ChunkPool(const ChunkPool&) = delete;
+  ChunkPool& operator=(const ChunkPool&) = delete;
+  ~ChunkPool() {
+    for (void* block : blocks_) std::free(block);
+  }
+
+  /// kChunkBytes of uninitialised memory, aligned for any element type; thread-safe.
+  void* allocate_chunk() {
+    Cursor& c = cursor_.local();
+    if (c.next == c.end) {
+      void* block = std::aligned_alloc(kBlockBytes, kBlockBytes);
+      if (!block) throw std::bad_alloc();
+      advise_huge_pages(block, kBlockBytes);
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        blocks_.push_back(block);
+      }
+      c.next = static_cast<std::byte*>(block);
+      c.end = c.next + kBlockBytes;
+    }
+    void* chunk = c.next;
+    c.next += kChunkBytes;
+    return chunk;
+  }
+
+ private:
+  struct Cursor {
+    std::byte* next = nullptr;
+    std::byte* end = nullptr;
+  };
+  tbb::enumerable_thread_specific<Cursor> cursor_;
+  std::mutex mutex_;
+  std::vector<void*> blocks_;
+};
+
+/// An append-only array in fixed-size chunks from a ChunkPool: growing never copies, and
+/// memory is touched only as it is written.
 template <class T>
 class ChunkedArray {
   static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
 
  public:
-  // Small enough that malloc serves chunks from its heap (below its mmap threshold), so the
-  // memory of freed chunks is reused rather than unmapped and faulted in afresh.
-  static constexpr std::size_t kChunk = (std::size_t{64} << 10) / sizeof(T);
+  static constexpr std::size_t kChunk = ChunkPool::kChunkBytes / sizeof(T);
+
+  explicit ChunkedArray(ChunkPool& pool) : pool_(&pool) {}
 
   std::size_t size() const { return size_; }
-  T& operator[](std::size_t i) { return chunks_[i / kChunk].get()[i % kChunk]; }
-  const T& operator[](std::size_t i) const { return chunks_[i / kChunk].get()[i % kChunk]; }
+  T& operator[](std::size_t i) { return chunks_[i / kChunk][i % kChunk]; }
+  const T& operator[](std::size_t i) const { return chunks_[i / kChunk][i % kChunk]; }
   void push_back(const T& v) {
-    if (size_ % kChunk == 0) chunks_.emplace_back(allocate_chunk());
-    std::construct_at(chunks_.back().get() + size_ % kChunk, v);
+    // Elements are created here in uninitialised storage (T is trivially copyable).
+    if (size_ % kChunk == 0) chunks_.push_back(static_cast<T*>(pool_->allocate_chunk()));
+    std::construct_at(chunks_.back() + size_ % kChunk, v);
     ++size_;
   }
   /// Copies element i to out[i] for all i.
   void copy_to(T* out) const {
     for (std::size_t c = 0; c < chunks_.size(); ++c) {
       const std::size_t n = std::min(kChunk, size_ - c * kChunk);
-      std::copy_n(chunks_[c].get(), n, out + c * kChunk);
+      std::copy_n(chunks_[c], n, out + c * kChunk);
     }
   }
 
  private:
-  struct Free {
-    void operator()(T* p) const { std::free(p); }
-  };
-  static T* allocate_chunk() {
-    // Uninitialised storage: elements are created by push_back (T is trivially copyable).
-    void* p = std::malloc(kChunk * sizeof(T));
-    if (!p) throw std::bad_alloc();
-    return static_cast<T*>(p);
-  }
-  std::vector<std::unique_ptr<T, Free>> chunks_;
+  ChunkPool* pool_;
+  std::vector<T*> chunks_;  // owned by the pool
   std::size_t size_ = 0;
 };
 
@@ -71,6 +111,9 @@ class SubtreeWriter {
   struct Slot {
     std::size_t segment, node;
   };
+
+  /// A writer whose chunks come from `pool`, which must outlive it.
+  explicit SubtreeWriter(ChunkPool& pool) : pool_(&pool) {}
 
   /// Counts so far; the next node written gets index node_count() within this writer.
   std::uint32_t node_count() const { return node_count_; }
@@ -148,6 +191,7 @@ class SubtreeWriter {
 
  private:
   struct Segment {
+    explicit Segment(ChunkPool& pool) : nodes(pool), leaves(pool), indices(pool) {}
     ChunkedArray<KdNode> nodes;
     ChunkedArray<KdLeaf> leaves;
     ChunkedArray<std::uint32_t> indices;
@@ -160,7 +204,7 @@ class SubtreeWriter {
 
   Segment& open_segment() {
     if (!open_) {
-      Segment s;
+      Segment s(*pool_);
       s.first_node = s.node_start = node_count_;
       s.first_index = s.index_start = index_count_;
       segments_.push_back(std::move(s));
@@ -169,6 +213,7 @@ class SubtreeWriter {
     return segments_.back();
   }
 
+  ChunkPool* pool_;
   std::vector<Segment> segments_;
   std::uint32_t node_count_ = 0, index_count_ = 0;
   bool open_ = false;
