@@ -167,8 +167,8 @@ class KdTreeBuilder {
     if (!bounds.empty())
       for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, std::abs(bounds.lo[k]), std::abs(bounds.hi[k])});
     tree_.confirm_tolerance_ = 1e-5f * max_abs;
-    tree_.stats_.sah_cost = sah_cost();
-    tree_.compute_stats();
+    // Independent passes over the nodes and over the leaves (disjoint statistics fields).
+    tbb::parallel_invoke([&] { tree_.stats_.sah_cost = sah_cost(); }, [&] { tree_.compute_stats(); });
     tree_.stats_.build_seconds = clock.seconds();
     return std::move(tree_);
   }

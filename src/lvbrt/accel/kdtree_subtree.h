@@ -10,6 +10,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cstddef>
@@ -160,10 +161,11 @@ class SubtreeWriter {
                 std::vector<std::uint32_t>& leaf_of_node) const {
     std::vector<std::size_t> leaf_start(segments_.size() + 1, 0);
     for (std::size_t i = 0; i < segments_.size(); ++i) leaf_start[i + 1] = leaf_start[i] + segments_[i].leaves.size();
-    resize_on_huge_pages(nodes, node_count_);
-    resize_on_huge_pages(indices, index_count_);
-    resize_on_huge_pages(leaves, leaf_start.back());
-    resize_on_huge_pages(leaf_of_node, node_count_);
+    // Sizing value-initialises (and faults in) 57 MB on kitchen: the four arrays in parallel.
+    tbb::parallel_invoke([&] { resize_on_huge_pages(nodes, node_count_); },
+                         [&] { resize_on_huge_pages(indices, index_count_); },
+                         [&] { resize_on_huge_pages(leaves, leaf_start.back()); },
+                         [&] { resize_on_huge_pages(leaf_of_node, node_count_); });
     // Segments fill disjoint ranges, so they are copied in parallel.
     tbb::parallel_for(std::size_t{0}, segments_.size(), [&](std::size_t i) {
       const Segment& s = segments_[i];
