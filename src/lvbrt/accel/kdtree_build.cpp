@@ -68,7 +68,7 @@ struct BuildScratch {
   explicit BuildScratch(std::size_t triangle_count) : side(triangle_count, kBoth), levels(64) {}
   std::vector<std::uint8_t> side;  // per triangle; kBoth outside partition()
   std::vector<std::uint32_t> straddling;
-  std::vector<std::pair<Aabbf, Aabbf>> clipped;  // partition_in_parallel(): straddling ones' boxes in the children
+  std::vector<std::pair<Aabbf, Aabbf>> clipped;  // partition() in parallel: the straddling ones' boxes in the children
   AxisEvents new_left, new_right;  // events of the straddling triangles clipped to each child
   std::vector<std::uint32_t> leaf_triangles;
   std::vector<std::array<NodeEvents, 2>> levels;  // build_sequential(): children per relative depth
