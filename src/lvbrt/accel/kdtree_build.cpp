@@ -10,7 +10,10 @@
 // on the thread count (docs/DECISIONS.md, "kd-tree build").
 
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +25,7 @@
 #include "lvbrt/accel/clip.h"
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/accel/kdtree_events.h"
+#include "lvbrt/accel/kdtree_memory.h"
 #include "lvbrt/accel/kdtree_subtree.h"
 #include "lvbrt/base/stopwatch.h"
 
@@ -50,6 +54,11 @@ struct Split {
   bool planar_left = true;
 };
 
+// Ends the lists of clipped events in partition(): `kSentinel < e` is false for every event
+// (positions are finite).
+constexpr Event kSentinel{std::numeric_limits<float>::infinity(), kStart};
+bool is_sentinel(const Event& e) { return e.pos == kSentinel.pos; }
+
 // Per-thread working memory, kept between nodes so that its vectors are allocated once per
 // thread rather than once per node. Used only by code that does not wait for tasks, so a
 // thread's copy is never used by two nodes at once.
@@ -59,30 +68,36 @@ struct BuildScratch {
   explicit BuildScratch(std::size_t triangle_count) : side(triangle_count, kBoth), levels(64) {}
   std::vector<std::uint8_t> side;  // per triangle; kBoth outside partition()
   std::vector<std::uint32_t> straddling;
+  std::vector<std::pair<Aabbf, Aabbf>> clipped;  // partition() in parallel: the straddling ones' boxes in the children
   AxisEvents new_left, new_right;  // events of the straddling triangles clipped to each child
   std::vector<std::uint32_t> leaf_triangles;
   std::vector<std::array<NodeEvents, 2>> levels;  // build_sequential(): children per relative depth
 };
 
-// Appends the events of `src` whose triangle lies on one side only to that side's output,
-// merged with that side's sorted `extra` events (on ties, events of `src` first, as
-// std::merge would). One pass serves both children.
-void filter_and_merge(std::span<const Event> src, const std::vector<std::uint8_t>& side,
-                      const std::vector<Event>& extra_left, const std::vector<Event>& extra_right,
-                      std::vector<Event>& left, std::vector<Event>& right) {
-  std::size_t l = 0, r = 0;
+// Writes the events of `src` whose triangle lies on one side only to that side's output,
+// merged with that side's sorted `extra` events, and returns how many each side got. Each
+// `extra` ends with a sentinel that no event follows (kSentinel). The side of an event is a
+// data-dependent coin flip, so it is not branched on: every event is stored at both cursors
+// and each cursor advances if the event is its side's; hence each output needs room for one
+// event more than it gets. An extra event goes before the first event of `src` that follows
+// it, on either side: `src` is sorted, so that is where a merge would put it.
+std::pair<std::size_t, std::size_t> filter_and_merge(std::span<const Event> src, const std::uint8_t* side,
+                                                     const Event* extra_left, const Event* extra_right,
+                                                     Event* left, Event* right) {
+  Event* l = left;
+  Event* r = right;
   for (const Event& e : src) {
+    while (*extra_left < e) *l++ = *extra_left++;
+    while (*extra_right < e) *r++ = *extra_right++;
     const std::uint8_t s = side[e.tri()];
-    if (s == kLeftOnly) {
-      while (l < extra_left.size() && extra_left[l] < e) left.push_back(extra_left[l++]);
-      left.push_back(e);
-    } else if (s == kRightOnly) {
-      while (r < extra_right.size() && extra_right[r] < e) right.push_back(extra_right[r++]);
-      right.push_back(e);
-    }
+    *l = e;
+    *r = e;
+    l += s == kLeftOnly;
+    r += s == kRightOnly;
   }
-  left.insert(left.end(), extra_left.begin() + static_cast<std::ptrdiff_t>(l), extra_left.end());
-  right.insert(right.end(), extra_right.begin() + static_cast<std::ptrdiff_t>(r), extra_right.end());
+  for (; !is_sentinel(*extra_left); ++extra_left) *l++ = *extra_left;
+  for (; !is_sentinel(*extra_right); ++extra_right) *r++ = *extra_right;
+  return {static_cast<std::size_t>(l - left), static_cast<std::size_t>(r - right)};
 }
 
 }  // namespace
@@ -100,45 +115,60 @@ class KdTreeBuilder {
   KdTree run() {
     Stopwatch clock;
     const auto& tris = tree_.triangles_;
-    AxisEvents root;
+    // The root's events are written straight into its buffer: one pass counts them per
+    // axis, a second writes them, and each axis is sorted in place.
+    NodeEvents ev;
     Aabbf bounds;
     std::size_t n = 0;
-    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+    const auto finite_bounds = [&](std::uint32_t i) -> std::optional<Aabbf> {
       const Aabbf b = tris[i].bounds();
-      if (!is_finite(b.lo) || !is_finite(b.hi)) continue;  // never referenced
-      bounds.extend(b);
-      kdbuild::add_events(root, i, b);
-      ++n;
+      if (!is_finite(b.lo) || !is_finite(b.hi)) return std::nullopt;  // never referenced
+      return b;
+    };
+    for (std::uint32_t i = 0; i < tris.size(); ++i) {
+      if (const std::optional<Aabbf> b = finite_bounds(i)) {
+        bounds.extend(*b);
+        for (int k = 0; k < 3; ++k) ev.begin[k + 1] += kdbuild::event_count(*b, k);
+        ++n;
+      }
     }
+    for (int k = 0; k < 3; ++k) ev.begin[k + 1] += ev.begin[k];
     tree_.bounds_ = bounds;
-    SubtreeWriter top;
+    SubtreeWriter top(chunk_pool_);
     if (n == 0) {
       emit_leaf(NodeEvents{}, Aabbf{}, 0, top, scratch_.local());
     } else {
-      tbb::parallel_invoke([&] { std::sort(root[0].begin(), root[0].end()); },
-                           [&] { std::sort(root[1].begin(), root[1].end()); },
-                           [&] { std::sort(root[2].begin(), root[2].end()); });
-      NodeEvents ev;
-      ev.events.reserve(root[0].size() + root[1].size() + root[2].size());
-      for (int k = 0; k < 3; ++k) {
-        ev.begin[k] = ev.events.size();
-        ev.events.insert(ev.events.end(), root[k].begin(), root[k].end());
-        std::vector<Event>().swap(root[k]);
+      kdbuild::resize_on_huge_pages(ev.events, ev.begin[3]);
+      std::array<Event*, 3> cursor;
+      for (int k = 0; k < 3; ++k) cursor[k] = ev.events.data() + ev.begin[k];
+      for (std::uint32_t i = 0; i < tris.size(); ++i) {
+        if (const std::optional<Aabbf> b = finite_bounds(i)) {
+          for (int k = 0; k < 3; ++k) {
+            if (kdbuild::event_count(*b, k) == 1) {
+              *cursor[k]++ = Event::make(b->lo[k], i, kPlanar);
+            } else {
+              *cursor[k]++ = Event::make(b->lo[k], i, kStart);
+              *cursor[k]++ = Event::make(b->hi[k], i, kEnd);
+            }
+          }
+        }
       }
-      ev.begin[3] = ev.events.size();
+      const auto sort_axis = [&](int k) {
+        std::vector<Event> scratch;
+        kdbuild::radix_sort_events(std::span<Event>(ev.events).subspan(ev.begin[k], ev.begin[k + 1] - ev.begin[k]), scratch);
+      };
+      tbb::parallel_invoke([&] { sort_axis(0); }, [&] { sort_axis(1); }, [&] { sort_axis(2); });
       ev.triangles = n;
       max_depth_ = config_.depth_limit(n);
       build(std::move(ev), bounds, 0, 0, top);
     }
-    top.write_to(tree_.nodes_, tree_.leaves_, tree_.indices_);
-    tree_.leaf_of_node_.assign(tree_.nodes_.size(), kNoHit);
-    for (std::uint32_t i = 0; i < tree_.leaves_.size(); ++i) tree_.leaf_of_node_[tree_.leaves_[i].node] = i;
+    top.write_to(tree_.nodes_, tree_.leaves_, tree_.indices_, tree_.leaf_of_node_);
     float max_abs = 0;
     if (!bounds.empty())
       for (int k = 0; k < 3; ++k) max_abs = std::max({max_abs, std::abs(bounds.lo[k]), std::abs(bounds.hi[k])});
     tree_.confirm_tolerance_ = 1e-5f * max_abs;
-    tree_.stats_.sah_cost = sah_cost();
-    tree_.compute_stats();
+    // Independent passes over the nodes and over the leaves (disjoint statistics fields).
+    tbb::parallel_invoke([&] { tree_.stats_.sah_cost = sah_cost(); }, [&] { tree_.compute_stats(); });
     tree_.stats_.build_seconds = clock.seconds();
     return std::move(tree_);
   }
@@ -249,11 +279,14 @@ class KdTreeBuilder {
     if (!split) return emit_leaf(ev, cell, depth, out, scratch_.local());
     const auto [left_cell, right_cell] = child_cells(cell, *split);
     NodeEvents left, right;
-    partition(ev, *split, left_cell, right_cell, left, right, scratch_.local());
+    // Isolated: while this thread waits for the partition's tasks it must not pick up
+    // another node's work, which would use the same per-thread scratch.
+    tbb::this_task_arena::isolate(
+        [&] { partition(ev, *split, left_cell, right_cell, left, right, scratch_.local(), /*in_parallel=*/true); });
     ev.release();  // free the parent's events before descending
 
     const SubtreeWriter::Slot slot = out.reserve_inner();
-    SubtreeWriter above;
+    SubtreeWriter above(chunk_pool_);
     tbb::parallel_invoke([&] { build(std::move(left), left_cell, depth + 1, bad_refines, out); },
                          [&] { build(std::move(right), right_cell, depth + 1, bad_refines, above); });
     out.fill_inner(slot, split->axis, split->pos);
@@ -281,10 +314,12 @@ class KdTreeBuilder {
   }
 
   // Splits the sorted events into the children's sorted events. Triangles on one side keep
-  // their events; straddling ones are clipped to each child cell and their new events merged in.
-  // `left` and `right` are overwritten (their buffers' capacity is reused).
+  // their events; straddling ones are clipped to each child cell and their new events merged
+  // in. `left` and `right` are overwritten (their buffers' capacity is reused). With
+  // `in_parallel` (large nodes at the top, where cores would otherwise wait) the clipping and
+  // the three axes are spread over tasks; the result is the same either way.
   void partition(const NodeEvents& ev, const Split& split, const Aabbf& left_cell, const Aabbf& right_cell,
-                 NodeEvents& left, NodeEvents& right, BuildScratch& s) const {
+                 NodeEvents& left, NodeEvents& right, BuildScratch& s, bool in_parallel = false) const {
     std::vector<std::uint8_t>& side = s.side;
     const int k = split.axis;
     const std::span<const Event> split_axis = ev.axis(k);
@@ -310,32 +345,63 @@ class KdTreeBuilder {
       s.new_left[a].clear();
       s.new_right[a].clear();
     }
-    for (std::uint32_t t : s.straddling) {
-      const Aabbf lb = clipped_bounds(tree_.triangles_[t], left_cell);
-      const Aabbf rb = clipped_bounds(tree_.triangles_[t], right_cell);
+    const auto add_clipped = [&](std::uint32_t t, const Aabbf& lb, const Aabbf& rb) {
       if (!lb.empty()) kdbuild::add_events(s.new_left, t, lb), ++left_count;
       if (!rb.empty()) kdbuild::add_events(s.new_right, t, rb), ++right_count;
+    };
+    if (in_parallel) {
+      // Clipped in parallel into per-triangle slots, then added in the serial order.
+      s.clipped.resize(s.straddling.size());
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.straddling.size(), 64), [&](const auto& range) {
+        for (std::size_t i = range.begin(); i < range.end(); ++i) {
+          const TriangleVertices& tri = tree_.triangles_[s.straddling[i]];
+          s.clipped[i] = {clipped_bounds(tri, left_cell), clipped_bounds(tri, right_cell)};
+        }
+      });
+      for (std::size_t i = 0; i < s.straddling.size(); ++i) add_clipped(s.straddling[i], s.clipped[i].first, s.clipped[i].second);
+    } else {
+      for (std::uint32_t t : s.straddling)
+        add_clipped(t, clipped_bounds(tree_.triangles_[t], left_cell), clipped_bounds(tree_.triangles_[t], right_cell));
     }
-    // Capacity for all of the parent's events plus the new ones: a bound that needs no
-    // counting pass; only what is written is touched.
-    std::size_t left_bound = ev.events.size(), right_bound = ev.events.size();
+    // Room for each axis: its parent events and new events, plus the one spare slot
+    // filter_and_merge() needs; only what is written is touched.
+    std::array<std::size_t, 4> left_room{}, right_room{};
     for (int a = 0; a < 3; ++a) {
       std::sort(s.new_left[a].begin(), s.new_left[a].end());
       std::sort(s.new_right[a].begin(), s.new_right[a].end());
-      left_bound += s.new_left[a].size();
-      right_bound += s.new_right[a].size();
+      s.new_left[a].push_back(kSentinel);
+      s.new_right[a].push_back(kSentinel);
+      left_room[a + 1] = left_room[a] + ev.axis(a).size() + s.new_left[a].size();
+      right_room[a + 1] = right_room[a] + ev.axis(a).size() + s.new_right[a].size();
     }
-    left.events.clear();
-    right.events.clear();
-    left.events.reserve(left_bound);
-    right.events.reserve(right_bound);
-    for (int a = 0; a < 3; ++a) {
-      left.begin[a] = left.events.size();
-      right.begin[a] = right.events.size();
-      filter_and_merge(ev.axis(a), side, s.new_left[a], s.new_right[a], left.events, right.events);
+    left.events.resize(left_room[3]);
+    right.events.resize(right_room[3]);
+    const auto filter_axis = [&](int a, std::size_t left_at, std::size_t right_at) {
+      return filter_and_merge(ev.axis(a), side.data(), s.new_left[a].data(), s.new_right[a].data(),
+                              left.events.data() + left_at, right.events.data() + right_at);
+    };
+    left.begin[0] = right.begin[0] = 0;
+    if (in_parallel) {
+      // Each axis is written at the start of its room, then moved down behind the previous.
+      std::array<std::pair<std::size_t, std::size_t>, 3> written;
+      tbb::parallel_for(0, 3, [&](int a) { written[a] = filter_axis(a, left_room[a], right_room[a]); });
+      for (int a = 0; a < 3; ++a) {
+        if (a > 0) {  // ranges may overlap, the destination lying below
+          std::copy_n(left.events.begin() + left_room[a], written[a].first, left.events.begin() + left.begin[a]);
+          std::copy_n(right.events.begin() + right_room[a], written[a].second, right.events.begin() + right.begin[a]);
+        }
+        left.begin[a + 1] = left.begin[a] + written[a].first;
+        right.begin[a + 1] = right.begin[a] + written[a].second;
+      }
+    } else {
+      for (int a = 0; a < 3; ++a) {
+        const auto [l, r] = filter_axis(a, left.begin[a], right.begin[a]);
+        left.begin[a + 1] = left.begin[a] + l;
+        right.begin[a + 1] = right.begin[a] + r;
+      }
     }
-    left.begin[3] = left.events.size();
-    right.begin[3] = right.events.size();
+    left.events.resize(left.begin[3]);
+    right.events.resize(right.begin[3]);
     left.triangles = left_count;
     right.triangles = right_count;
     // Reset the marks for the next node partitioned on this thread.
@@ -374,6 +440,7 @@ class KdTreeBuilder {
   }
 
   KdTreeConfig config_;
+  kdbuild::ChunkPool chunk_pool_;  // the writers' memory; outlives them (they live in run())
   KdTree tree_;
   int max_depth_ = 0;
   tbb::enumerable_thread_specific<BuildScratch> scratch_;
