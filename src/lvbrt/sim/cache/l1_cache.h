@@ -9,6 +9,7 @@
 // queue at once, ready one cycle apart, so the L1 is ticked only when a line arrives and
 // when a row's last replay frees it, not once per replayed requester.
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <iosfwd>
@@ -50,6 +51,19 @@ class L1Cache final : public Component {
   TimedQueue<std::uint8_t>& retries() { return retries_; }
   const TimedQueue<std::uint8_t>& retries() const { return retries_; }
 
+  /// Set by the fill source (the L2): a fill it pushes in its tick at cycle t is ready no
+  /// earlier than t + lead, and its ticks in a cycle come before the owner's. 0 (the default)
+  /// promises nothing beyond the one-cycle queue delay.
+  void set_fill_lead(Cycle lead) { fill_lead_ = lead; }
+  /// Called by the owner in cycle now, after this cache's tick for now: the first cycle after
+  /// now at which this cache's state may change other than by the owner's own accesses (a
+  /// fill, a replay end). Until then a lookup's result depends only on the owner's earlier
+  /// lookups, so the owner may make its next lookups, for cycles before this one, at once.
+  Cycle quiet_until(Cycle now) const {
+    const Cycle fill = std::min(fills_.next_ready(), now + 1 + fill_lead_);
+    return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
+  }
+
   void tick(Cycle now) override;
   Cycle next_active() const override;
   bool busy() const override;
@@ -76,6 +90,7 @@ class L1Cache final : public Component {
   Cycle replay_end_ = 0;    // cycle of its last replay
   bool stalled_ = false;
   Cycle stall_since_ = 0;
+  Cycle fill_lead_ = 0;
 };
 
 }  // namespace lvbrt::sim

@@ -25,6 +25,8 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
 
 void L2Cache::attach(L1Cache& l1) {
   l1.requests().set_consumer(this, static_cast<std::uint32_t>(l1s_.size()));
+  // Fills are pushed only in tick(), each ready response_delay_ cycles later.
+  l1.set_fill_lead(response_delay_);
   l1s_.push_back(&l1);
   request_ready_.push_back(l1.requests().next_ready());
 }

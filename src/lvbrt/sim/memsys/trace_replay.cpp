@@ -28,7 +28,7 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       outstanding_(system.units(), 0),
       blocked_(system.units(), 0),
       due_(system.units(), kNever),
-      answering_until_(system.units(), 0),
+      busy_until_(system.units(), 0),
       issued_(system.stats().counter("requests.issued", "trace entries accepted by an L1")),
       answered_count_(system.stats().counter("requests.answered", "trace entries answered")),
       hits_(system.stats().counter("requests.hits", "entries that hit in L1 at their first lookup")),
@@ -123,7 +123,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
-  if (now < answering_until_[r]) return;  // still answering a run taken earlier
+  if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
   TimedQueue<std::uint32_t>& q = *responses_[r];
   if (q.ready(now)) {
     // Answers have priority over new input and are taken one per cycle, so the queued tokens
@@ -136,38 +136,71 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
       --outstanding_[r];
       --in_flight_;
     } while (q.ready(at));
-    answering_until_[r] = at;
-    last_answer_ = std::max(last_answer_, at - 1);
+    busy_until_[r] = at;
+    last_taken_ = std::max(last_taken_, at - 1);
     return;
   }
-  if (blocked_[r] || cursor_[r] == end_[r]) return;
-  if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) return;
-  const std::uint32_t pos = cursor_[r];
-  const Pending& e = pending_[pos];
-  if (e.not_before > now) return;
-  // The token is taken only if the L1 parks it (a miss); the next free one is offered.
-  const std::uint32_t token = free_tokens_.empty() ? static_cast<std::uint32_t>(token_issued_.size()) : free_tokens_.back();
-  const AccessResult res = l1_[r]->access(e.addr, token, now);
-  if (res == AccessResult::kStall) {
-    ++stalls_;
-    blocked_[r] = 1;
-    return;
+  issue_run(r, now);
+}
+
+// The requester's next lookups, from cycle now on, one per cycle while each would be made in
+// its own cycle anyway, taken in this one visit. Why this gives the per-cycle results:
+//  * a lookup at cycle c depends on the L1's tags and RAB rows, which change only by this
+//    requester's own lookups (each L1 has one owner) and by the L1's ticks; the first L1
+//    tick after now is not before quiet_until(now) (fills are pushed by the L2 with a known
+//    lead, replay ends are known), so every lookup before it sees exactly what it would see
+//    in its own cycle, and what it sends (a miss's request, ready at c + hop) is the same;
+//  * the requester does nothing else in those cycles: it is not blocked (a retry notice
+//    needs an L1 tick), no answer is ready (the run stops at the response queue's head,
+//    which only an L1 tick or this requester's own lookup can lower) and the entries are
+//    due (the run stops at an entry with a later not_before, at a Stall, at the
+//    max_outstanding limit or at the end of the trace);
+//  * nothing else reads what the run changes before the cycle it belongs to: counters and
+//    the latency histogram are sums, tokens are opaque names, and the L2 sees a request only
+//    from its ready cycle.
+void TraceReplay::issue_run(std::size_t r, Cycle now) {
+  L1Cache& l1 = *l1_[r];
+  const TimedQueue<std::uint32_t>& q = *responses_[r];
+  const Cycle quiet = l1.quiet_until(now);
+  Cycle at = now;
+  std::uint32_t pos = cursor_[r];
+  const std::uint32_t end = end_[r];
+  while (!blocked_[r] && pos != end) {
+    if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) break;
+    const Pending& e = pending_[pos];
+    if (e.not_before > at) break;
+    // The token is taken only if the L1 parks it (a miss); the next free one is offered.
+    const std::uint32_t token =
+        free_tokens_.empty() ? static_cast<std::uint32_t>(token_issued_.size()) : free_tokens_.back();
+    const AccessResult res = l1.access(e.addr, token, at);
+    if (res == AccessResult::kStall) {
+      ++stalls_;
+      blocked_[r] = 1;
+      ++at;
+      break;
+    }
+    // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
+    // that many streams, and the next entry's load was the front end's main stall.
+    if (pos + kPrefetchAhead < end) __builtin_prefetch(&pending_[pos + kPrefetchAhead]);
+    ++issued_;
+    if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
+    if (res == AccessResult::kHit) {
+      ++hits_;
+      answer_entry(pos, at, at + hit_latency_[r]);
+    } else {
+      ++(res == AccessResult::kMiss ? misses_ : merged_);
+      new_token(pos, at);
+      ++outstanding_[r];
+      ++in_flight_;
+    }
+    ++pos;
+    ++at;
+    if (at >= quiet || at >= q.next_ready()) break;
   }
-  ++cursor_[r];
-  // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with that
-  // many streams, and the next entry's load was the front end's main stall.
-  if (pos + kPrefetchAhead < end_[r]) __builtin_prefetch(&pending_[pos + kPrefetchAhead]);
-  ++issued_;
-  if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
-  if (res == AccessResult::kHit) {
-    ++hits_;
-    answer_entry(pos, now, now + hit_latency_[r]);
-  } else {
-    ++(res == AccessResult::kMiss ? misses_ : merged_);
-    new_token(pos, now);
-    ++outstanding_[r];
-    ++in_flight_;
-  }
+  cursor_[r] = pos;
+  if (at == now) return;  // nothing issued
+  busy_until_[r] = at;
+  last_taken_ = std::max(last_taken_, at - 1);
 }
 
 void TraceReplay::tick(Cycle now) {
@@ -183,19 +216,19 @@ void TraceReplay::tick(Cycle now) {
     for (; due != 0; due &= due - 1) {
       const std::size_t r = base + static_cast<std::size_t>(std::countr_zero(due));
       visit(r, now);
-      due_[r] = std::max(answering_until_[r],
+      due_[r] = std::max(busy_until_[r],
                          std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)}));
     }
   }
   Cycle next = kNever;  // a separate pass: a plain minimum that the compiler vectorizes
   for (const Cycle d : due_) next = std::min(next, d);
   // done() waits for the cycle of the last answer taken ahead; the engine must step there.
-  if (answered_ == trace_.size() && last_answer_ > now) next = std::min(next, last_answer_);
+  if (answered_ == trace_.size() && last_taken_ > now) next = std::min(next, last_taken_);
   next_ = next;
 }
 
 bool TraceReplay::done() const {
-  return answered_ == trace_.size() && system_.engine().now() >= clock().ps(last_answer_);
+  return answered_ == trace_.size() && system_.engine().now() >= clock().ps(last_taken_);
 }
 
 bool TraceReplay::busy() const { return in_flight_ != 0; }

@@ -2,7 +2,9 @@
 // The trace front end: stands in for the units, one requester per L1. Each cycle a
 // requester either takes one replayed answer from its L1 (answers have priority over new
 // input, tni-simulator.md §3) or issues its next entry; after a Stall it waits for the L1's
-// retry notice instead of polling, so stalled stretches cost no host time.
+// retry notice instead of polling, so stalled stretches cost no host time. Work whose cycles
+// nothing can come between is taken in one visit: a run of replayed answers, and a run of
+// lookups until the L1's next tick or answer (TraceReplay::issue_run has the argument).
 
 #include <cstdint>
 #include <iosfwd>
@@ -43,8 +45,8 @@ class TraceReplay final : public Component {
   void dump(std::ostream& os) const override;
   void on_input(std::uint32_t requester, Cycle ready) override;
 
-  /// Every entry answered, and simulated time has reached the last answer's cycle (a run of
-  /// replayed answers is taken when its first one is due).
+  /// Every entry answered, and simulated time has reached the last cycle of work taken ahead
+  /// (a run of replayed answers or of lookups is taken when its first one is due).
   bool done() const;
   std::uint64_t answered() const { return answered_; }
   /// How many times each entry was answered (conservation: all ones at the end; record_entries only).
@@ -60,6 +62,7 @@ class TraceReplay final : public Component {
     std::uint64_t addr;
   };
   void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
+  void issue_run(std::size_t r, Cycle now);    // its lookups from cycle now that nothing can come between
   Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
   void answer(std::uint32_t token, Cycle now);
   void answer_entry(std::uint32_t position, Cycle issued, Cycle now);
@@ -77,7 +80,7 @@ class TraceReplay final : public Component {
   std::vector<std::uint32_t> outstanding_;
   std::vector<std::uint8_t> blocked_;        // stalled: waits for the L1's retry notice
   std::vector<Cycle> due_;                   // earliest cycle with possible work
-  std::vector<Cycle> answering_until_;       // busy with answers taken ahead until this cycle
+  std::vector<Cycle> busy_until_;            // busy with answers or lookups taken ahead until this cycle
   // All entries grouped by requester, each group in file order.
   std::unique_ptr<Pending[]> pending_;
   std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
@@ -89,7 +92,7 @@ class TraceReplay final : public Component {
   std::vector<Cycle> answer_cycle_;
   std::vector<AccessResult> outcomes_;
   std::uint64_t answered_ = 0, in_flight_ = 0;
-  Cycle last_answer_ = 0;  // latest cycle of an answer taken from a response queue
+  Cycle last_taken_ = 0;  // latest cycle of an answer or lookup taken ahead of its cycle
   Cycle next_ = kNever;
   std::uint64_t &issued_, &answered_count_, &hits_, &misses_, &merged_, &stalls_;
   Histogram& latency_;
