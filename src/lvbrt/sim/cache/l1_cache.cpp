@@ -83,7 +83,7 @@ void L1Cache::start_replay(int row, Cycle first) {
   replaying_ = row;
   const std::uint32_t n = rab_.waiting(row);
   assert(n > 0 && responses_.size() + n <= responses_.capacity());
-  for (std::uint32_t i = 0; i < n; ++i) responses_.push_ready(first + i + 1, rab_.pop_waiter(row));
+  responses_.push_consecutive(first + 1, rab_.take_waiters(row));
   *c_.replays += n;
   replay_end_ = first + n - 1;
   note_progress();

@@ -7,6 +7,7 @@
 
 #include <cassert>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace lvbrt::sim {
@@ -60,6 +61,15 @@ class MshrFile {
     assert(count_[i] > 0);
     --count_[i];
     return waiters_[i * per_ + head_[i]++];
+  }
+  /// Removes every waiter of entry e and returns them, oldest first; the span stays valid
+  /// until the entry gets a waiter again.
+  std::span<const std::uint32_t> take_waiters(int e) {
+    const auto i = static_cast<std::size_t>(e);
+    const std::span<const std::uint32_t> out(&waiters_[i * per_ + head_[i]], count_[i]);
+    head_[i] += count_[i];
+    count_[i] = 0;
+    return out;
   }
   std::uint64_t line(int e) const { return lines_[static_cast<std::size_t>(e)]; }
   void release(int e) {

@@ -5,6 +5,7 @@
 
 #include <cassert>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "lvbrt/sim/core/component.h"
@@ -51,6 +52,29 @@ class TimedQueue {
     if (consumer_) {
       consumer_->wake(ready);
       if (port_ != kNoPort) consumer_->on_input(port_, ready);
+    }
+  }
+
+  /// Pushes `values` ready one cycle apart from first_ready (>= the last entry's ready cycle).
+  /// The consumer is told once, of first_ready: wakes and on_input keep the earliest cycle
+  /// they are given, so the later entries' notices would change nothing.
+  /// Precondition: size() + values.size() <= capacity().
+  void push_consecutive(Cycle first_ready, std::span<const T> values) {
+    if (values.empty()) return;
+    assert(size_ + values.size() <= slots_.size());
+    assert(size_ == 0 || first_ready >= back_ready_);
+    std::size_t tail = head_ + size_;
+    if (tail >= slots_.size()) tail -= slots_.size();
+    Cycle ready = first_ready;
+    for (const T& v : values) {
+      slots_[tail] = {ready++, v};
+      if (++tail == slots_.size()) tail = 0;
+    }
+    size_ += values.size();
+    back_ready_ = ready - 1;
+    if (consumer_) {
+      consumer_->wake(first_ready);
+      if (port_ != kNoPort) consumer_->on_input(port_, first_ready);
     }
   }
 
