@@ -42,6 +42,16 @@ L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, Ca
 
 AccessResult L1Cache::access(std::uint64_t addr, std::uint32_t token, Cycle now) {
   const std::uint64_t line = addr >> line_shift_;
+  // A unit's next lookups usually go to the line it missed last: until that line's fill it
+  // cannot be in the tags (only its fill installs it) and its row is allocated, not yet
+  // filled or replaying, so neither the tags nor the RAB index need looking up.
+  if (line == waiting_line_) {
+    if (rab_.add_waiter(waiting_row_, token)) {
+      ++*c_.accesses, ++*c_.merged_misses;
+      return AccessResult::kMergedMiss;
+    }
+    return stall(now);
+  }
   if (tags_.access(line)) {
     ++*c_.accesses, ++*c_.hits;
     return AccessResult::kHit;
@@ -63,8 +73,13 @@ AccessResult L1Cache::access(std::uint64_t addr, std::uint32_t token, Cycle now)
     rab_.add_waiter(row, token);
     ++*c_.accesses, ++*c_.misses;
     requests_.push(now, line);
+    waiting_line_ = line, waiting_row_ = row;
     return AccessResult::kMiss;
   }
+  return stall(now);
+}
+
+AccessResult L1Cache::stall(Cycle now) {
   ++*c_.stalls;
   if (!stalled_) stalled_ = true, stall_since_ = now;
   return AccessResult::kStall;
@@ -97,6 +112,7 @@ void L1Cache::tick(Cycle now) {
     ++*c_.fills;
     const int row = rab_.find(line);
     assert(row >= 0 && "a fill always answers one of this cache's rows");
+    if (line == waiting_line_) waiting_line_ = kNoLine;
     replay_.push_back(row);
     notify_retry(now);  // the line is present now: a refused lookup may hit
   }

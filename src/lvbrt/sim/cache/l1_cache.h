@@ -74,6 +74,7 @@ class L1Cache final : public Component {
   bool contains(std::uint64_t addr) const { return tags_.contains(addr / config_.geometry.line_bytes); }
 
  private:
+  AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
   void notify_retry(Cycle now);
   void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
 
@@ -91,6 +92,11 @@ class L1Cache final : public Component {
   bool stalled_ = false;
   Cycle stall_since_ = 0;
   Cycle fill_lead_ = 0;
+  // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
+  // one line whose lookup skips the tags and the RAB index.
+  static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
+  std::uint64_t waiting_line_ = kNoLine;
+  int waiting_row_ = -1;
 };
 
 }  // namespace lvbrt::sim
