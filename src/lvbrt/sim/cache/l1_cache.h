@@ -9,6 +9,7 @@
 // queue at once, ready one cycle apart, so the L1 is ticked only when a line arrives and
 // when a row's last replay frees it, not once per replayed requester.
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <iosfwd>
@@ -50,6 +51,19 @@ class L1Cache final : public Component {
   TimedQueue<std::uint8_t>& retries() { return retries_; }
   const TimedQueue<std::uint8_t>& retries() const { return retries_; }
 
+  /// Set by the fill source (the L2): a fill it pushes in its tick at cycle t is ready no
+  /// earlier than t + lead, and its ticks in a cycle come before the owner's. 0 (the default)
+  /// promises nothing beyond the one-cycle queue delay.
+  void set_fill_lead(Cycle lead) { fill_lead_ = lead; }
+  /// Called by the owner in cycle now, after this cache's tick for now: the first cycle after
+  /// now at which this cache's state may change other than by the owner's own accesses (a
+  /// fill, a replay end). Until then a lookup's result depends only on the owner's earlier
+  /// lookups, so the owner may make its next lookups, for cycles before this one, at once.
+  Cycle quiet_until(Cycle now) const {
+    const Cycle fill = std::min(fills_.next_ready(), now + 1 + fill_lead_);
+    return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
+  }
+
   void tick(Cycle now) override;
   Cycle next_active() const override;
   bool busy() const override;
@@ -60,6 +74,7 @@ class L1Cache final : public Component {
   bool contains(std::uint64_t addr) const { return tags_.contains(addr / config_.geometry.line_bytes); }
 
  private:
+  AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
   void notify_retry(Cycle now);
   void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
 
@@ -76,6 +91,12 @@ class L1Cache final : public Component {
   Cycle replay_end_ = 0;    // cycle of its last replay
   bool stalled_ = false;
   Cycle stall_since_ = 0;
+  Cycle fill_lead_ = 0;
+  // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
+  // one line whose lookup skips the tags and the RAB index.
+  static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
+  std::uint64_t waiting_line_ = kNoLine;
+  int waiting_row_ = -1;
 };
 
 }  // namespace lvbrt::sim
