@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 #include <random>
 
@@ -63,6 +64,7 @@ TEST(LvbFile, RoundTripKeepsTreeAndBits) {
     EXPECT_EQ(back.tree.nodes()[i].word1, f.tree.nodes()[i].word1);
   }
   EXPECT_EQ(back.tree.triangle_indices(), f.tree.triangle_indices());
+  EXPECT_EQ(back.tree.config(), f.tree.config());
   // The loaded tree answers queries like the original.
   Ray r;
   r.org = {0, 0, -3};
@@ -101,6 +103,13 @@ TEST(LvbFile, DamagedFilesAreRefused) {
   std::ofstream(junk, std::ios::binary) << "definitely not an LVB file";
   EXPECT_EQ(load_error(junk, f, f.tris, f.lights), junk + ": not an lvbrt LVB file");
   EXPECT_EQ(load_error(temp_file("missing.lvb"), f, f.tris, f.lights), temp_file("missing.lvb") + ": cannot read file");
+  // A file of an older layout (version 1: KdTreeConfig without depth_base) is refused, not misread.
+  std::string old_version = bytes;
+  const std::uint32_t one = 1;
+  std::memcpy(old_version.data() + 8, &one, sizeof one);  // after the 8-byte magic
+  const std::string v1 = temp_file("v1.lvb");
+  std::ofstream(v1, std::ios::binary).write(old_version.data(), static_cast<std::streamsize>(old_version.size()));
+  EXPECT_EQ(load_error(v1, f, f.tris, f.lights), v1 + ": unsupported LVB file version");
 }
 
 }  // namespace

@@ -10,7 +10,9 @@ namespace lvbrt {
 namespace {
 
 constexpr char kMagic[8] = {'L', 'V', 'B', 'R', 'T', 'L', 'V', 'B'};
-constexpr std::uint32_t kVersion = 1;
+// The kd-tree part is written as raw structs, so a layout change needs a new version
+// (2: KdTreeConfig::depth_base).
+constexpr std::uint32_t kVersion = 2;
 
 }  // namespace
 
