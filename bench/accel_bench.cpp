@@ -9,13 +9,13 @@
 #include <benchmark/benchmark.h>
 #include <tbb/info.h>
 
-#include <cstdlib>
-#include <filesystem>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "bench_scenes.h"
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/accel/kdtree_config.h"
@@ -33,11 +33,6 @@ constexpr int kWidth = 960;
 constexpr int kHeight = 540;
 constexpr std::size_t kRandomRays = 1 << 18;
 
-std::filesystem::path scenes_root() {
-  if (const char* env = std::getenv("LVBRT_SCENES"); env && *env) return env;
-  return std::filesystem::path(LVBRT_SOURCE_DIR) / ".." / "shared" / "scenes";
-}
-
 /// A scene with both structures built once and the three ray sets, shared by the benchmarks.
 struct Workload {
   std::vector<TriangleVertices> triangles;
@@ -49,13 +44,10 @@ struct Workload {
 const Workload* workload(benchmark::State& state, const std::string& spec) {
   static std::map<std::string, std::unique_ptr<Workload>> cache;
   if (auto it = cache.find(spec); it != cache.end()) return it->second.get();
-  const std::string path = spec.starts_with("builtin:") ? spec : (scenes_root() / spec).string();
-  if (!spec.starts_with("builtin:") && !std::filesystem::exists(path)) {
-    state.SkipWithError(("scene not found: " + path).c_str());
-    return nullptr;
-  }
+  const std::optional<std::string> path = bench::scene_path(state, spec);
+  if (!path) return nullptr;
   Diagnostics diag;
-  const Scene scene = snapshot(load_scene(path, {}, diag), 0);
+  const Scene scene = snapshot(load_scene(*path, {}, diag), 0);
   auto w = std::make_unique<Workload>();
   w->triangles = scene.triangle_vertices();
   w->tree = KdTree::build(w->triangles, kdtree_preset("default"));

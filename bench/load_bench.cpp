@@ -4,29 +4,21 @@
 
 #include <benchmark/benchmark.h>
 
-#include <cstdlib>
-#include <filesystem>
+#include <optional>
 
+#include "bench_scenes.h"
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/scene/scene.h"
 
 namespace {
 
-std::filesystem::path scenes_root() {
-  if (const char* env = std::getenv("LVBRT_SCENES"); env && *env) return env;
-  return std::filesystem::path(LVBRT_SOURCE_DIR) / ".." / "shared" / "scenes";
-}
-
 void load(benchmark::State& state, const std::string& spec) {
-  const std::string path = spec.starts_with("builtin:") ? spec : (scenes_root() / spec).string();
-  if (!spec.starts_with("builtin:") && !std::filesystem::exists(path)) {
-    state.SkipWithError(("scene not found: " + path).c_str());
-    return;
-  }
+  const std::optional<std::string> path = lvbrt::bench::scene_path(state, spec);
+  if (!path) return;
   std::uint64_t triangles = 0;
   for (auto _ : state) {
     lvbrt::Diagnostics diag;
-    const lvbrt::SceneDescription d = lvbrt::load_scene(path, {}, diag);
+    const lvbrt::SceneDescription d = lvbrt::load_scene(*path, {}, diag);
     const lvbrt::Scene s = lvbrt::snapshot(d, 0);
     triangles = s.triangles.size();
     benchmark::DoNotOptimize(s.positions.data());

@@ -194,8 +194,9 @@ TEST(KdTreeInvariants, LeavesTileTheRootAndReferenceEveryOverlappingTriangle) {
   }
   // A triangle meeting a leaf cell in more than its boundary is referenced by that leaf:
   // clip it to the cell shrunk by a hair and see whether anything remains.
-  for (const KdLeaf& leaf : tree.leaves()) {
-    const std::span<const std::uint32_t> refs(tree.triangle_indices().data() + leaf.first, leaf.count);
+  for (std::uint32_t id = 0; id < tree.leaves().size(); ++id) {
+    const KdLeaf& leaf = tree.leaves()[id];
+    const std::span<const std::uint32_t> refs = tree.leaf_triangles(id);
     Aabbd inner{Vec3d(leaf.cell.lo), Vec3d(leaf.cell.hi)};
     for (int k = 0; k < 3; ++k) {
       const double h = 1e-6 * (inner.hi[k] - inner.lo[k]);

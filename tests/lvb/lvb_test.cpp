@@ -166,7 +166,7 @@ void expect_conservative(const KdTree& tree, std::span<const Vec3d> lights, LvbB
   for (std::uint32_t id = 0; id < tree.leaves().size(); ++id) {
     const KdLeaf& leaf = tree.leaves()[id];
     if (leaf.count == 0) continue;
-    const std::span<const std::uint32_t> own(tree.triangle_indices().data() + leaf.first, leaf.count);
+    const std::span<const std::uint32_t> own = tree.leaf_triangles(id);
     for (std::size_t l = 0; l < lights.size(); ++l) {
       if (r.table.bit(id, l)) continue;
       ++culled;

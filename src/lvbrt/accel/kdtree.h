@@ -74,6 +74,10 @@ class KdTree {
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<std::uint32_t>& triangle_indices() const { return indices_; }
   const std::vector<KdLeaf>& leaves() const { return leaves_; }
+  /// Triangle indices of leaf `leaf` (a dense leaf id).
+  std::span<const std::uint32_t> leaf_triangles(std::uint32_t leaf) const {
+    return std::span<const std::uint32_t>(indices_).subspan(leaves_[leaf].first, leaves_[leaf].count);
+  }
   /// Leaf id of a leaf node (kNoHit for inner nodes).
   std::uint32_t leaf_id(std::uint32_t node) const { return leaf_of_node_[node]; }
   const std::vector<TriangleVertices>& triangles() const { return triangles_; }

@@ -327,16 +327,14 @@ struct AnyHitLeaves {
 
   VFloat far() const { return tmax; }
   VMask visit(std::uint32_t node, unsigned lanes) {
-    const KdNode& n = tree.nodes()[node];
-    const std::uint32_t* indices = tree.triangle_indices().data();
     const TriangleVertices* triangles = tree.triangles().data();
-    const std::uint32_t end = n.first_triangle() + n.triangle_count();
     unsigned hit = 0;
     VFloat t, u, v;
-    for (std::uint32_t i = n.first_triangle(); i < end && lanes; ++i) {
-      const unsigned h = wray.test(triangles[indices[i]], lanes, tmax, rays, t, u, v);
+    for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
+      const unsigned h = wray.test(triangles[tri], lanes, tmax, rays, t, u, v);
       hit |= h;
       lanes &= ~h;
+      if (!lanes) break;
     }
     blocked |= hit;
     VMask m{};
@@ -356,15 +354,11 @@ struct ClosestHitLeaves {
   // closest_hit_in_leaf for every lane, triangle by triangle across the lanes: each lane sees
   // its triangles in the same order and with the same best-so-far as alone.
   VMask visit(std::uint32_t node, unsigned lanes) {
-    const KdNode& n = tree.nodes()[node];
     const std::uint32_t leaf = tree.leaf_id(node);
     const Aabbf& cell = tree.leaves()[leaf].cell;
-    const std::uint32_t* indices = tree.triangle_indices().data();
     const TriangleVertices* triangles = tree.triangles().data();
-    const std::uint32_t end = n.first_triangle() + n.triangle_count();
     VFloat t, u, v;
-    for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
-      const std::uint32_t tri = indices[i];
+    for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
       const unsigned hit = wray.test(triangles[tri], lanes, best_t, rays, t, u, v);
       for_each_lane(hit, [&](int l) {
         if (states[l].offer(tree, *rays[l], TriangleHit{t[l], u[l], v[l]}, tri, leaf, cell)) best_t[l] = t[l];
@@ -472,34 +466,35 @@ void for_each_group(std::span<const Ray> rays, std::size_t begin, std::size_t en
   }
 }
 
-// Groups rays [begin, end) in chunks of kChunk into packets and traces them on this thread.
-void intersect_range(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits, std::size_t begin,
-                     std::size_t end) {
+// Groups rays [begin, end) in chunks of kChunk into packets and traces them on this thread:
+// `packet(rays, outs)` for a packet, `single(ray)` (the result) for a ray traced alone.
+template <class Out, class Packet, class Single>
+void trace_range(std::span<const Ray> rays, std::span<Out> out, std::size_t begin, std::size_t end, Packet&& packet,
+                 Single&& single) {
   for (std::size_t c = begin; c < end; c += kChunk)
     for_each_group(
         rays, c, std::min(end, c + kChunk),
         [&](std::span<const std::size_t> idx) {
           std::array<const Ray*, W> group{};
-          std::array<RayHit*, W> out{};
-          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &hits[idx[j]];
-          intersect_packet(tree, std::span<const Ray* const>(group.data(), idx.size()), std::span<RayHit*>(out.data(), idx.size()));
+          std::array<Out*, W> outs{};
+          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], outs[j] = &out[idx[j]];
+          packet(std::span<const Ray* const>(group.data(), idx.size()), std::span<Out*>(outs.data(), idx.size()));
         },
-        [&](std::size_t i) { hits[i] = intersect_single(tree, rays[i]); });
+        [&](std::size_t i) { out[i] = single(rays[i]); });
+}
+
+void intersect_range(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits, std::size_t begin,
+                     std::size_t end) {
+  trace_range(
+      rays, hits, begin, end, [&](auto group, auto outs) { intersect_packet(tree, group, outs); },
+      [&](const Ray& ray) { return intersect_single(tree, ray); });
 }
 
 void occluded_range(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked, std::size_t begin,
                     std::size_t end) {
-  for (std::size_t c = begin; c < end; c += kChunk)
-    for_each_group(
-        rays, c, std::min(end, c + kChunk),
-        [&](std::span<const std::size_t> idx) {
-          std::array<const Ray*, W> group{};
-          std::array<std::uint8_t*, W> out{};
-          for (std::size_t j = 0; j < idx.size(); ++j) group[j] = &rays[idx[j]], out[j] = &blocked[idx[j]];
-          occluded_packet(tree, std::span<const Ray* const>(group.data(), idx.size()),
-                          std::span<std::uint8_t*>(out.data(), idx.size()));
-        },
-        [&](std::size_t i) { blocked[i] = occluded_single(tree, rays[i]) ? 1 : 0; });
+  trace_range(
+      rays, blocked, begin, end, [&](auto group, auto outs) { occluded_packet(tree, group, outs); },
+      [&](const Ray& ray) { return std::uint8_t{occluded_single(tree, ray)}; });
 }
 
 }  // namespace

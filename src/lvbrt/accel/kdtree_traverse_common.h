@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 
 #include "lvbrt/accel/kdtree.h"
 
@@ -15,6 +16,11 @@ inline constexpr int kStackSize = 64;  // depth_limit() caps depth at 60
 
 // Relative error allowed in computed plane-crossing times (about 8 float ulps).
 inline constexpr float kTimeTolerance = 1e-6f;
+
+// Triangle indices of a leaf node, from the node itself (no leaf-id lookup on the walk).
+inline std::span<const std::uint32_t> node_triangles(const KdTree& tree, const KdNode& n) {
+  return std::span<const std::uint32_t>(tree.triangle_indices()).subspan(n.first_triangle(), n.triangle_count());
+}
 
 // Clips [tmin, tmax] to the box; false when the ray misses it.
 inline bool clip_to_box(const Ray& ray, const Vec3f& inv_dir, const Aabbf& box, float& t0, float& t1) {
@@ -94,14 +100,10 @@ struct ClosestHitState {
 // Tests one leaf's triangles for the closest hit (ClosestHitState::offer).
 inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node,
                                 ClosestHitState& state) {
-  const KdNode& n = tree.nodes()[node];
   const std::uint32_t leaf = tree.leaf_id(node);
   const Aabbf& cell = tree.leaves()[leaf].cell;
-  const std::uint32_t* indices = tree.triangle_indices().data();
   const TriangleVertices* triangles = tree.triangles().data();
-  const std::uint32_t end = n.first_triangle() + n.triangle_count();
-  for (std::uint32_t i = n.first_triangle(); i < end; ++i) {
-    const std::uint32_t tri = indices[i];
+  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
     TriangleHit h;
     if (intersect_watertight(wray, triangles[tri], ray.tmin, state.best.t, h)) state.offer(tree, ray, h, tri, leaf, cell);
   }
@@ -112,13 +114,10 @@ inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const Watert
 
 // Whether any triangle of the leaf is hit on [tmin, tmax].
 inline bool any_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node) {
-  const KdNode& n = tree.nodes()[node];
-  const std::uint32_t* indices = tree.triangle_indices().data();
   const TriangleVertices* triangles = tree.triangles().data();
-  const std::uint32_t end = n.first_triangle() + n.triangle_count();
   TriangleHit h;
-  for (std::uint32_t i = n.first_triangle(); i < end; ++i)
-    if (intersect_watertight(wray, triangles[indices[i]], ray.tmin, ray.tmax, h)) return true;
+  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node]))
+    if (intersect_watertight(wray, triangles[tri], ray.tmin, ray.tmax, h)) return true;
   return false;
 }
 

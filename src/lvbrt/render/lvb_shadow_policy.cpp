@@ -33,11 +33,10 @@ LvbShadowPolicy::LvbShadowPolicy(const KdTree& tree, const LvbTable& table, LvbM
 bool LvbShadowPolicy::occluded_in_leaf(std::uint32_t leaf, const Ray& ray) const {
   // The same watertight test on the same ray as a full trace, so a triangle of this leaf
   // blocks here exactly when it would block there.
-  const KdLeaf& l = tree_.leaves()[leaf];
   const WatertightRay w(ray);
   TriangleHit h;
-  for (std::uint32_t i = l.first; i < l.first + l.count; ++i)
-    if (intersect_watertight(w, tree_.triangles()[tree_.triangle_indices()[i]], ray.tmin, ray.tmax, h)) return true;
+  for (const std::uint32_t tri : tree_.leaf_triangles(leaf))
+    if (intersect_watertight(w, tree_.triangles()[tri], ray.tmin, ray.tmax, h)) return true;
   return false;
 }
 
