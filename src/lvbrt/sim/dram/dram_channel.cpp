@@ -20,6 +20,11 @@ void pop_front_done(std::vector<T>& v, std::size_t& head) {
   }
 }
 
+// Bank count rounded up to whole groups of kBankGroup.
+std::size_t padded_to_group(std::uint32_t banks) {
+  return (banks + DramChannel::kBankGroup - 1) / DramChannel::kBankGroup * DramChannel::kBankGroup;
+}
+
 }  // namespace
 
 const char* command_name(DramCommand c) {
@@ -48,7 +53,7 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       bank_ready_(config.timing.nbk, kNever),
       bank_step_(config.timing.nbk, kStepActivate),
       queued_for_bank_(config.timing.nbk, 0),
-      command_ok_(config.timing.nbk, kNever),
+      command_ok_(padded_to_group(config.timing.nbk), kNever),
       all_banks_(config.timing.nbk == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << config.timing.nbk) - 1) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   idle_banks_ = all_banks_;
@@ -194,7 +199,8 @@ void DramChannel::plan_commands() {
     command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
   }
   Cycle n = kNever;
-  for (const Cycle ok : command_ok_) n = std::min(n, ok);
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
   next_command_ = n;
 }
 
@@ -290,7 +296,8 @@ bool DramChannel::issue(Cycle c) {
   // and the first at or after prio_ wins. tick() planned after the last change, so
   // command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
-  for (std::uint32_t b = 0; b < nbk; ++b) legal_now |= std::uint64_t{command_ok_[b] <= c} << b;
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+    for (std::size_t k = 0; k < kBankGroup; ++k) legal_now |= std::uint64_t{command_ok_[g + k] <= c} << (g + k);
   const std::uint64_t column_legal = legal_now & column_banks_, row_legal = legal_now & ~column_banks_;
   const auto first_from_prio = [this](std::uint64_t legal) {
     const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);

@@ -44,6 +44,10 @@ struct ChannelStats {
 
 class DramChannel {
  public:
+  /// The per-bank scans run over whole groups of this many banks (a fixed-width inner loop the
+  /// compiler unrolls, one vector compare where the host has it); see command_ok_.
+  static constexpr std::size_t kBankGroup = 8;
+
   DramChannel(const DramConfig& config, const DerivedTiming& derived, const DramScheduler& scheduler, ChannelStats stats);
 
   /// Room for another request (the queue holds requests until their last column command).
@@ -122,6 +126,8 @@ class DramChannel {
   std::vector<std::uint32_t> queued_for_bank_;
   // Per bank, from the last plan_commands(): the earliest cycle its next command is legal at
   // bank and channel level, max(bank_ready_, the step's channel limit); kNever when idle.
+  // Padded with kNever to whole kBankGroups: a padding entry is never legal and never the
+  // minimum, so the scans over the padded array give the results of scans over the banks.
   std::vector<Cycle> command_ok_;
   std::uint64_t all_banks_;           // bits 0 .. nbk - 1
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
