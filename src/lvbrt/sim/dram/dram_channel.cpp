@@ -62,6 +62,7 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   view_.reserve(capacity_);
   returns_.reserve(capacity_);
   if (refresh_on_) refresh_due_ = t_.tREFI, next_ = refresh_due_;
+  plan_commands();
 }
 
 void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes,
@@ -72,6 +73,7 @@ void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLoca
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
   slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write};
   arrivals_.push_back(s);
+  next_arrival_ = std::min(next_arrival_, visible);  // visible cycles never decrease: the head's
   ++held_;
   next_ = std::min(next_, visible);
 }
@@ -87,6 +89,7 @@ void DramChannel::deliver_returns(Cycle c, std::vector<DramCompletion>& done) {
     done.push_back({r.id, r.client, c});
   } while (++returns_head_ != returns_.size() && returns_[returns_head_].done <= c);
   pop_front_done(returns_, returns_head_);
+  next_return_ = returns_head_ != returns_.size() ? returns_[returns_head_].done : kNever;
 }
 
 // Arrivals become visible in order (their visible cycles never decrease).
@@ -103,6 +106,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   }
   arrivals_head_ = n;
   pop_front_done(arrivals_, arrivals_head_);
+  next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
   assign_idle_banks();
 }
 
@@ -202,6 +206,7 @@ void DramChannel::plan_commands() {
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
     for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
   next_command_ = n;
+  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
 }
 
 void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
@@ -253,6 +258,7 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   const auto head = returns_.begin() + static_cast<std::ptrdiff_t>(returns_head_);
   while (pos != head && (pos - 1)->done > done) --pos;
   returns_.insert(pos, ret);
+  next_return_ = returns_[returns_head_].done;
   free_.push_back(bank.current);
   bank.current = -1;
   update_bank(b);
@@ -285,8 +291,8 @@ bool DramChannel::refresh_step(Cycle c) {
 }
 
 bool DramChannel::issue(Cycle c) {
-  if (c < cmd_ok_) return false;
-  if (refresh_on_ && c >= refresh_due_) {
+  assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
+  if (c >= refresh_due_) {
     refresh_step(c);
     return false;
   }

@@ -102,7 +102,6 @@ class DramChannel {
   void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
   void refresh_next_command();  // plan_commands() after a state change
   bool refresh_step(Cycle c);
-  void update_next(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
 
   const DramTiming t_;
@@ -148,6 +147,11 @@ class DramChannel {
   // has made out of date.
   Cycle next_command_ = kNever;
   std::uint64_t stale_banks_ = 0;
+  // What tick() tests: the head return's completion cycle, the head arrival's visible cycle
+  // (both kNever when none) and max(min(next_command_, refresh_due_), cmd_ok_), the first
+  // cycle in which issue() has work (plan_commands(); cmd_ok_ and refresh_due_ change only
+  // with a command or a refresh, which mark banks stale).
+  Cycle next_return_ = kNever, next_arrival_ = kNever, next_issue_ = kNever;
   Cycle next_ = kNever;
   std::vector<CommandRecord>* log_ = nullptr;
 };
@@ -161,31 +165,16 @@ inline void DramChannel::refresh_next_command() {
   stale_banks_ = 0;
 }
 
-inline void DramChannel::update_next(Cycle c) {
-  Cycle n = kNever;
-  if (returns_head_ != returns_.size()) n = returns_[returns_head_].done;
-  if (arrivals_head_ != arrivals_.size())
-    n = std::min(n, slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival);
-  if (refresh_on_) {
-    // While a refresh is due, the channel works on it every cycle the command bus allows.
-    n = std::min(n, std::max(refresh_due_, cmd_ok_));
-  }
-  if (!(refresh_on_ && c >= refresh_due_)) {
-    refresh_next_command();
-    if (next_command_ != kNever) n = std::min(n, std::max(next_command_, cmd_ok_));
-  }
-  next_ = std::max(n, c + 1);
-}
-
+// A tick does a part's work exactly when that part's cycle has come: the head return's
+// completion, the head arrival's visible cycle, the first cycle issue() has a command or a
+// refresh step (next_issue_). Each is kept current by the code that changes its inputs.
 inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
-  if (returns_head_ != returns_.size() && returns_[returns_head_].done <= c) deliver_returns(c, done);
-  if (arrivals_head_ != arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival <= c)
-    accept_arrivals(c);
-  // issue() finds a legal bank exactly when c >= next_command_, so a tick that only
-  // accepted arrivals or reported completions skips it (refresh has its own schedule).
+  if (next_return_ <= c) deliver_returns(c, done);
+  if (next_arrival_ <= c) accept_arrivals(c);
   refresh_next_command();
-  const bool freed = (refresh_on_ && c >= refresh_due_) || c >= next_command_ ? issue(c) : false;
-  update_next(c);
+  const bool freed = next_issue_ <= c && issue(c);
+  refresh_next_command();
+  next_ = std::max(c + 1, std::min({next_return_, next_arrival_, next_issue_}));
   return freed;
 }
 
