@@ -78,6 +78,8 @@ Dram::Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, co
     channel_next_.push_back(ch.next_active());
     next_ = std::min(next_, ch.next_active());
   }
+  const std::size_t group = DramChannel::kBankGroup;
+  channel_next_.resize((channels_.size() + group - 1) / group * group, kNever);
 }
 
 Dram::~Dram() = default;
@@ -104,16 +106,21 @@ void Dram::enqueue(const MemRequest& r, Ps now) {
 }
 
 void Dram::tick(Cycle now) {
+  constexpr std::size_t kGroup = DramChannel::kBankGroup;
   bool freed = false;
-  const bool skip = skip_idle();
   // The due channels in index order, as the per-channel test did: a channel's next_active()
-  // changes only by its own tick and by enqueue, both mirrored into channel_next_.
+  // changes only by its own tick and by enqueue, both mirrored into channel_next_. Its
+  // padding (kNever) is never due and never the minimum.
   const std::size_t n = channels_.size();
   for (std::size_t base = 0; base < n; base += 64) {
-    const std::size_t end = std::min(n, base + 64);
     std::uint64_t due = 0;
-    for (std::size_t i = base; i < end; ++i)
-      due |= static_cast<std::uint64_t>(!skip || channel_next_[i] <= now) << (i - base);
+    if (skip_idle()) {
+      const std::size_t end = std::min(channel_next_.size(), base + 64);
+      for (std::size_t g = base; g < end; g += kGroup)
+        for (std::size_t k = 0; k < kGroup; ++k) due |= std::uint64_t{channel_next_[g + k] <= now} << (g + k - base);
+    } else {
+      due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
+    }
     for (; due != 0; due &= due - 1) {
       const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
       freed |= channels_[i].tick(now, done_);
@@ -121,7 +128,8 @@ void Dram::tick(Cycle now) {
     }
   }
   Cycle next = kNever;
-  for (const Cycle c : channel_next_) next = std::min(next, c);
+  for (std::size_t g = 0; g < channel_next_.size(); g += kGroup)
+    for (std::size_t k = 0; k < kGroup; ++k) next = std::min(next, channel_next_[g + k]);
   next_ = next;
   if (!done_.empty()) {
     note_progress();

@@ -56,7 +56,8 @@ class Dram final : public Component, public MemoryPort {
   std::string prefix_;
   std::vector<DramChannel> channels_;
   // channels_[i].next_active(), kept next to each other so a tick finds the due channels with
-  // one branch-free pass instead of a mispredicted test per channel.
+  // one branch-free pass instead of a mispredicted test per channel. Padded with kNever to
+  // whole groups of DramChannel::kBankGroup, so the passes have fixed-width inner loops.
   std::vector<Cycle> channel_next_;
   std::vector<MemoryClient*> clients_;
   std::vector<std::uint8_t> wants_space_;  // per client: told no, to be told on_space

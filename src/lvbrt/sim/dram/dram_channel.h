@@ -44,8 +44,9 @@ struct ChannelStats {
 
 class DramChannel {
  public:
-  /// The per-bank scans run over whole groups of this many banks (a fixed-width inner loop the
-  /// compiler unrolls, one vector compare where the host has it); see command_ok_.
+  /// The per-bank scans (and the facade's per-channel ones) run over whole groups of this many
+  /// entries: a fixed-width inner loop the compiler unrolls, one vector compare where the host
+  /// has it; see command_ok_.
   static constexpr std::size_t kBankGroup = 8;
 
   DramChannel(const DramConfig& config, const DerivedTiming& derived, const DramScheduler& scheduler, ChannelStats stats);
