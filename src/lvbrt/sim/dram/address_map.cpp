@@ -32,12 +32,13 @@ AddressMap::AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const 
     std::size_t j = i;
     while (j < field_of_bit.size() && field_of_bit[j] == field_of_bit[i]) ++j;
     const std::uint8_t f = field_of_bit[i];
-    if (f != 4 && f != 3) add_run({f, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(j - i), dst[f]});
+    if (f != 4 && f != 3) add_run({0, f, static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(j - i), dst[f]});
     dst[f] = static_cast<std::uint8_t>(dst[f] + (j - i));
     i = j;
   }
   const auto top = static_cast<std::uint8_t>(field_of_bit.size());
-  add_run({0, top, static_cast<std::uint8_t>(32 - dst[0] < 64 - top ? 32 - dst[0] : 64 - top), dst[0]});
+  add_run({0, 0, top, static_cast<std::uint8_t>(32 - dst[0] < 64 - top ? 32 - dst[0] : 64 - top), dst[0]});
+  for (Run& r : runs_) r.mask = r.width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << r.width) - 1;
 }
 
 // A run that continues the previous one in both the address and the field (the mask's top
@@ -66,10 +67,7 @@ DramLocation AddressMap::decode(std::uint64_t addr) const {
   }
   const std::uint64_t local = (rest << channel_bit_) | low;
   std::uint64_t fields[4] = {0, 0, 0, 0};
-  for (const Run& r : runs_) {
-    const std::uint64_t bits = r.width >= 64 ? local >> r.src : (local >> r.src) & ((std::uint64_t{1} << r.width) - 1);
-    fields[r.field] |= bits << r.dst;
-  }
+  for (const Run& r : runs_) fields[r.field] |= ((local >> r.src) & r.mask) << r.dst;
   return {static_cast<std::uint32_t>(channel), static_cast<std::uint32_t>(fields[1]), static_cast<std::uint32_t>(fields[0]),
           static_cast<std::uint32_t>(fields[2])};
 }

@@ -36,6 +36,7 @@ class AddressMap {
 
  private:
   struct Run {
+    std::uint64_t mask;  // the run's bits, shifted down to bit 0 (width ones)
     std::uint8_t field;  // 0 row, 1 bank, 2 column, 3 byte
     std::uint8_t src, width, dst;
   };
