@@ -302,8 +302,11 @@ bool DramChannel::issue(Cycle c) {
   // and the first at or after prio_ wins. tick() planned after the last change, so
   // command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
-    for (std::size_t k = 0; k < kBankGroup; ++k) legal_now |= std::uint64_t{command_ok_[g + k] <= c} << (g + k);
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
+    std::uint64_t group = 0;
+    for (std::size_t k = 0; k < kBankGroup; ++k) group |= std::uint64_t{command_ok_[g + k] <= c} << k;
+    legal_now |= group << g;
+  }
   const std::uint64_t column_legal = legal_now & column_banks_, row_legal = legal_now & ~column_banks_;
   const auto first_from_prio = [this](std::uint64_t legal) {
     const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);
