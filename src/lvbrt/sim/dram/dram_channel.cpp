@@ -52,14 +52,12 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       banks_(config.timing.nbk),
       bank_ready_(config.timing.nbk, kNever),
       bank_step_(config.timing.nbk, kStepActivate),
-      queued_for_bank_(config.timing.nbk, 0),
       command_ok_(padded_to_group(config.timing.nbk), kNever),
       all_banks_(config.timing.nbk == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << config.timing.nbk) - 1) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   idle_banks_ = all_banks_;
   arrivals_.reserve(capacity_);
-  queue_.reserve(capacity_);
-  view_.reserve(capacity_);
+  bank_queue_.resize(config.timing.nbk);
   returns_.reserve(capacity_);
   if (refresh_on_) refresh_due_ = t_.tREFI, next_ = refresh_due_;
   plan_commands();
@@ -71,7 +69,7 @@ void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLoca
   const int s = free_.back();
   free_.pop_back();
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
-  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write};
+  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write, -1, -1};
   arrivals_.push_back(s);
   next_arrival_ = std::min(next_arrival_, visible);  // visible cycles never decrease: the head's
   ++held_;
@@ -98,11 +96,13 @@ void DramChannel::accept_arrivals(Cycle c) {
   while (n < arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[n])].arrival <= c) ++n;
   if (n == arrivals_head_) return;
   for (std::size_t i = arrivals_head_; i < n; ++i) {
-    const Request& r = slots_[static_cast<std::size_t>(arrivals_[i])];
-    queue_.push_back(arrivals_[i]);
-    view_.push_back({r.bank, r.row});
-    ++queued_for_bank_[r.bank];
+    const int s = arrivals_[i];
+    Request& r = slots_[static_cast<std::size_t>(s)];
+    bank_queue_[r.bank].push_back({r.row, s});
     queued_banks_ |= std::uint64_t{1} << r.bank;
+    r.older = newest_;
+    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
+    newest_ = s;
   }
   arrivals_head_ = n;
   pop_front_done(arrivals_, arrivals_head_);
@@ -112,11 +112,12 @@ void DramChannel::accept_arrivals(Cycle c) {
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
 // unblock another bank by starting the head). The row outcome is fixed here: the bank's
-// row buffer cannot change before this request's own commands. A scheduler only hands a bank
-// its own requests, so banks with none queued are not asked.
+// row buffer cannot change before this request's own commands. A bank is shown only its own
+// waiting requests (in arrival order, as the channel-wide queue filtered to the bank), so
+// banks with none waiting are not asked.
 void DramChannel::assign_idle_banks() {
   bool left_idle = true;
-  while (left_idle && !queue_.empty()) {
+  while (left_idle && queued_banks_ != 0) {
     // The banks to ask, in bank order. A pass changes only the banks it assigns, so the set
     // stays valid. Another pass can assign something only when this one left a candidate
     // idle and assigned another: an assigned bank is busy and the queue only shrinks, so
@@ -127,19 +128,20 @@ void DramChannel::assign_idle_banks() {
     for (; candidates != 0; candidates &= candidates - 1) {
       const auto b = static_cast<std::uint32_t>(std::countr_zero(candidates));
       Bank& bank = banks_[b];
-      assert(bank.current < 0 && queued_for_bank_[b] != 0);
-      const int k = scheduler_.pick(view_, b, bank.open_row);
+      std::vector<QueuedRequest>& waiting = bank_queue_[b];
+      assert(bank.current < 0 && !waiting.empty());
+      const int k = scheduler_.pick(waiting, bank.open_row, slots_[static_cast<std::size_t>(oldest_)].bank == b);
       if (k < 0) {
         left_idle = true;
         continue;
       }
-      const int s = queue_[static_cast<std::size_t>(k)];
-      queue_.erase(queue_.begin() + k);
-      view_.erase(view_.begin() + k);
+      const int s = waiting[static_cast<std::size_t>(k)].slot;
+      waiting.erase(waiting.begin() + k);
+      if (waiting.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
       bank.current = s;
       const Request& r = slots_[static_cast<std::size_t>(s)];
-      assert(r.bank == b && "a scheduler hands a bank only its own requests");
-      if (--queued_for_bank_[b] == 0) queued_banks_ &= ~(std::uint64_t{1} << b);
+      (r.older >= 0 ? slots_[static_cast<std::size_t>(r.older)].newer : oldest_) = r.newer;
+      (r.newer >= 0 ? slots_[static_cast<std::size_t>(r.newer)].older : newest_) = r.older;
       update_bank(b);
       ++*(r.write ? stats_.writes : stats_.reads);
       if (bank.open_row == r.row)
@@ -149,7 +151,7 @@ void DramChannel::assign_idle_banks() {
       else
         ++*stats_.row_conflicts;
       changed = true;
-      if (queue_.empty()) break;
+      if (queued_banks_ == 0) break;
     }
     left_idle = left_idle && changed;
   }

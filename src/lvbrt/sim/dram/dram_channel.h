@@ -77,6 +77,7 @@ class DramChannel {
     std::uint16_t client;
     std::uint16_t atoms_left;
     bool write;
+    int older, newer;  // neighbours in the channel's arrival order while waiting (-1: none)
   };
   struct Bank {
     std::uint32_t open_row = kNoRow;
@@ -115,15 +116,17 @@ class DramChannel {
   std::vector<Request> slots_;
   std::vector<int> free_;
   std::vector<int> arrivals_;         // slots not yet visible, in arrival order, from arrivals_head_
-  std::vector<int> queue_;            // visible, unassigned slots, oldest first
-  std::vector<QueuedRequest> view_;   // queue_ as the scheduler sees it
+  // Visible, unassigned requests: per bank oldest first (what the scheduler sees), and all of
+  // them in arrival order as a list through Request::older/newer (the channel's oldest is
+  // the head, for FCFS), so taking one moves no other.
+  std::vector<std::vector<QueuedRequest>> bank_queue_;
+  int oldest_ = -1, newest_ = -1;
   std::vector<Bank> banks_;
   // Per bank, kept in step with banks_ so the per-tick scans read two small arrays: the
-  // bank-level earliest cycle of the current request's next command (kNever when idle), that
-  // command's step, and how many visible unassigned requests target the bank.
+  // bank-level earliest cycle of the current request's next command (kNever when idle) and
+  // that command's step.
   std::vector<Cycle> bank_ready_;
   std::vector<std::uint8_t> bank_step_;
-  std::vector<std::uint32_t> queued_for_bank_;
   // Per bank, from the last plan_commands(): the earliest cycle its next command is legal at
   // bank and channel level, max(bank_ready_, the step's channel limit); kNever when idle.
   // Padded with kNever to whole kBankGroups: a padding entry is never legal and never the
@@ -132,7 +135,7 @@ class DramChannel {
   std::uint64_t all_banks_;           // bits 0 .. nbk - 1
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
   std::uint64_t idle_banks_ = 0;      // bit b: bank b has no current request
-  std::uint64_t queued_banks_ = 0;    // bit b: queued_for_bank_[b] != 0
+  std::uint64_t queued_banks_ = 0;    // bit b: bank_queue_[b] is not empty
   // Entries before the heads are done; the vectors are compacted now and then (pop_front).
   std::vector<Return> returns_;       // reads and writes; completion cycles kept sorted
   std::size_t returns_head_ = 0, arrivals_head_ = 0;

@@ -11,14 +11,10 @@ namespace {
 // its open row before switching, as tni-simulator.md §1.4 describes.
 class FrFcfs final : public DramScheduler {
  public:
-  int pick(std::span<const QueuedRequest> queue, std::uint32_t bank, std::uint32_t open_row) const override {
-    int oldest = -1;
-    for (std::size_t i = 0; i < queue.size(); ++i) {
-      if (queue[i].bank != bank) continue;
-      if (queue[i].row == open_row) return static_cast<int>(i);
-      if (oldest < 0) oldest = static_cast<int>(i);
-    }
-    return oldest;
+  int pick(std::span<const QueuedRequest> bank_queue, std::uint32_t open_row, bool) const override {
+    for (std::size_t i = 0; i < bank_queue.size(); ++i)
+      if (bank_queue[i].row == open_row) return static_cast<int>(i);
+    return 0;
   }
 };
 
@@ -26,8 +22,8 @@ class FrFcfs final : public DramScheduler {
 // its bank is idle; everything behind it waits.
 class Fcfs final : public DramScheduler {
  public:
-  int pick(std::span<const QueuedRequest> queue, std::uint32_t bank, std::uint32_t) const override {
-    return !queue.empty() && queue[0].bank == bank ? 0 : -1;
+  int pick(std::span<const QueuedRequest>, std::uint32_t, bool holds_channel_oldest) const override {
+    return holds_channel_oldest ? 0 : -1;
   }
 };
 

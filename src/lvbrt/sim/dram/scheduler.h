@@ -11,10 +11,10 @@
 
 namespace lvbrt::sim {
 
-/// A request waiting in a channel's queue, oldest first.
+/// A request waiting for a bank, in the bank's queue (oldest first).
 struct QueuedRequest {
-  std::uint32_t bank;
   std::uint32_t row;
+  int slot;  ///< the channel's handle for the request
 };
 
 inline constexpr std::uint32_t kNoRow = 0xffffffffu;
@@ -22,9 +22,11 @@ inline constexpr std::uint32_t kNoRow = 0xffffffffu;
 class DramScheduler {
  public:
   virtual ~DramScheduler() = default;
-  /// Index into `queue` (oldest first) of the request that idle `bank`, whose open row is
-  /// `open_row` (kNoRow when closed), serves next; -1 to leave the bank idle.
-  virtual int pick(std::span<const QueuedRequest> queue, std::uint32_t bank, std::uint32_t open_row) const = 0;
+  /// Index into `bank_queue` (the idle bank's waiting requests, oldest first, never empty) of
+  /// the request the bank serves next; -1 to leave the bank idle. `open_row` is the bank's
+  /// open row (kNoRow when closed); `holds_channel_oldest` says whether the bank's oldest
+  /// request is the oldest waiting in the whole channel.
+  virtual int pick(std::span<const QueuedRequest> bank_queue, std::uint32_t open_row, bool holds_channel_oldest) const = 0;
 };
 
 /// The registered names ("frfcfs", "fcfs").
