@@ -83,9 +83,9 @@ TEST(DramBandwidth, StreamingReachesNinetyPercentOfPeakRandomRowsFarLess) {
   EXPECT_GT(r.stats.value("dram.ch0.row_conflicts"), lines * 3 / 4);
 }
 
-TEST(DramSystem, EveryRequestAnsweredOnceAndSkipEqualsNoSkip) {
-  DramConfig cfg;  // all 8 channels
-  cfg.sched_queue = 8;
+// Random reads and writes over all channels: every request answered once, and ticking every
+// channel every cycle gives the same commands, completions and statistics as idle skipping.
+void expect_answered_once_and_skip_equals_no_skip(const DramConfig& cfg) {
   std::mt19937_64 rng(3);
   std::vector<Item> items;
   for (std::uint32_t i = 0; i < 3000; ++i)
@@ -105,6 +105,29 @@ TEST(DramSystem, EveryRequestAnsweredOnceAndSkipEqualsNoSkip) {
   }
   EXPECT_EQ(skip.stats.to_json(), tick_all.stats.to_json());
   EXPECT_LT(skip.engine.ticks(), tick_all.engine.ticks()) << "idle skipping skips";
+  std::set<std::uint32_t> banks;
+  for (const CommandRecord& c : skip.log) banks.insert(c.bank);
+  EXPECT_EQ(banks.size(), cfg.timing.nbk) << "channel 0 used every bank";
+}
+
+TEST(DramSystem, EveryRequestAnsweredOnceAndSkipEqualsNoSkip) {
+  DramConfig cfg;  // all 8 channels
+  cfg.sched_queue = 8;
+  expect_answered_once_and_skip_equals_no_skip(cfg);
+}
+
+// The channel scans its banks in groups of eight (DramChannel::kBankGroup): fewer banks than
+// a group and more than one group.
+TEST(DramSystem, FourAndSixteenBanksAnsweredOnceAndSkipEqualsNoSkip) {
+  for (const auto& [nbk, map] : {std::pair<std::uint32_t, const char*>{4, "RRRR.RRRRRRRR.RRRBBCCC.CCCSSSSS"},
+                                 std::pair<std::uint32_t, const char*>{16, "RRRR.RRRRRRRR.RBBBBCCC.CCCSSSSS"}}) {
+    DramConfig cfg;
+    cfg.sched_queue = 8;
+    cfg.timing.nbk = nbk;
+    cfg.map = map;
+    SCOPED_TRACE(nbk);
+    expect_answered_once_and_skip_equals_no_skip(cfg);
+  }
 }
 
 TEST(DramSystem, ValidationNamesTheKey) {

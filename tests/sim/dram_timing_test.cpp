@@ -148,6 +148,34 @@ TEST(DramTiming, FrFcfsServesOpenRowFirstFcfsKeepsArrivalOrder) {
   }
 }
 
+// [A, B] to bank 1 (two rows), C to bank 2. FR-FCFS starts C on its idle bank at once; FCFS
+// starts nothing before the channel's oldest waiting request, so C waits until B has started,
+// which is when A's last column command frees bank 1.
+TEST(DramTiming, FcfsStartsNoBankBeforeTheChannelsOldestRequest) {
+  const DramConfig base = one_channel();
+  const AddressMap map(1, base.channel_bit, base.map, base.timing.nbk);
+  const std::vector<Item> items{{0, addr_of(map, 1, 7, 0), 64, false}, {0, addr_of(map, 1, 9, 0), 64, false},
+                                {0, addr_of(map, 2, 3, 0), 64, false}};
+  for (const char* sched : {"frfcfs", "fcfs"}) {
+    DramConfig cfg = base;
+    cfg.scheduler = sched;
+    DramBench b(cfg, items);
+    b.run();
+    const auto acts = b.commands(DramCommand::kActivate);
+    const auto reads = b.commands(DramCommand::kRead);
+    ASSERT_EQ(acts.size(), 3u) << sched;
+    ASSERT_GE(reads.size(), 2u) << sched;
+    const CommandRecord& act_c = acts[1].bank == 2 ? acts[1] : acts[2];
+    ASSERT_EQ(act_c.bank, 2u) << sched;
+    const Cycle last_read_a = reads[1].cycle;  // A's two atoms come first under both
+    ASSERT_EQ(reads[1].id, 0u) << sched;
+    if (std::string(sched) == "frfcfs")
+      EXPECT_EQ(act_c.cycle, acts[0].cycle + cfg.timing.tRRD) << "C's bank activates as soon as tRRD allows";
+    else
+      EXPECT_GT(act_c.cycle, last_read_a) << "C waits for B, which waits for A's bank";
+  }
+}
+
 TEST(DramTiming, WriteTurnaroundsFollowDerivedValues) {
   const DramConfig cfg = one_channel();
   const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
