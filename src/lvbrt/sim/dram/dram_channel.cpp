@@ -181,15 +181,6 @@ void DramChannel::update_bank(std::uint32_t b) {
   }
 }
 
-void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
-  limit[kStepRead] = rd_ok_;
-  limit[kStepWrite] = wr_ok_;
-  limit[kStepPrecharge] = 0;
-  limit[kStepActivate] = act_ok_;
-  if (t_.tFAW && acts_ >= 4)  // faw_pos_: oldest of the last four ACTs
-    limit[kStepActivate] = std::max(limit[kStepActivate], faw_[faw_pos_] + t_.tFAW);
-}
-
 // A bank's command is legal at cycle c exactly when c >= command_ok_[b]: both its bank-level
 // cycle and its step's channel limit have passed. A bank's own cycle and step change only in
 // update_bank(), which marks the bank stale; a channel limit moves only in column() (RD/WR
@@ -197,11 +188,9 @@ void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
 void DramChannel::plan_commands() {
-  Cycle limit[kSteps];
-  channel_limits(limit);
   for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
     const auto b = static_cast<std::size_t>(std::countr_zero(stale));
-    const Cycle ready = bank_ready_[b], channel = limit[bank_step_[b]];
+    const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
     command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
   }
   Cycle n = kNever;
@@ -219,11 +208,14 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
     bank.wr_ok = c + d_.tRCDWR;
     bank.pre_ok = c + t_.tRAS;
     bank.act_ok = c + t_.tRC;
-    act_ok_ = c + t_.tRRD;
+    Cycle& act_limit = step_limit_[kStepActivate];
+    act_limit = c + t_.tRRD;
     stale_banks_ |= all_banks_ & ~column_banks_ & ~idle_banks_;  // the ACT limit moves (tRRD, tFAW): row steps
     faw_[faw_pos_] = c;
     faw_pos_ = (faw_pos_ + 1) % 4;
     ++acts_;
+    if (t_.tFAW && acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
+      act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
     ++*stats_.activates;
   } else {
     bank.open_row = kNoRow;
@@ -242,12 +234,12 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
   if (r.write) {
     bank.pre_ok = std::max(bank.pre_ok, c + d_.tWTP);
-    rd_ok_ = std::max(rd_ok_, c + d_.tWTR);
-    wr_ok_ = c + d_.col_to_col;
+    step_limit_[kStepRead] = std::max(step_limit_[kStepRead], c + d_.tWTR);
+    step_limit_[kStepWrite] = c + d_.col_to_col;
   } else {
     bank.pre_ok = std::max(bank.pre_ok, c + d_.tRTP);
-    rd_ok_ = c + d_.col_to_col;
-    wr_ok_ = std::max(wr_ok_, c + d_.tRTW);
+    step_limit_[kStepRead] = c + d_.col_to_col;
+    step_limit_[kStepWrite] = std::max(step_limit_[kStepWrite], c + d_.tRTW);
   }
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;

@@ -100,7 +100,6 @@ class DramChannel {
   void column(Cycle c, std::uint32_t b);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
-  void channel_limits(Cycle (&limit)[kSteps]) const;  // channel-level earliest cycle per step
   void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
   void refresh_next_command();  // plan_commands() after a state change
   bool refresh_step(Cycle c);
@@ -141,7 +140,10 @@ class DramChannel {
   std::size_t returns_head_ = 0, arrivals_head_ = 0;
   std::uint32_t held_ = 0;
   std::uint32_t prio_ = 0;            // round-robin start for command selection
-  Cycle cmd_ok_ = 0, act_ok_ = 0, rd_ok_ = 0, wr_ok_ = 0;
+  Cycle cmd_ok_ = 0;
+  // Channel-level earliest cycle per step: RD and WR (tCCD, turnarounds), none for PRE, ACT
+  // (tRRD and, when on, tFAW). Updated with the commands that move them.
+  Cycle step_limit_[kSteps] = {0, 0, 0, 0};
   Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
   std::uint32_t faw_pos_ = 0, acts_ = 0;
   Cycle refresh_due_ = kNever;
