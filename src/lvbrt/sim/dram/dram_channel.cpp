@@ -47,7 +47,6 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       capacity_(config.sched_queue),
       atom_bytes_(derived.atom_bytes),
       extra_latency_(config.extra_latency),
-      refresh_on_(config.refresh),
       slots_(config.sched_queue),
       banks_(config.timing.nbk),
       bank_ready_(config.timing.nbk, kNever),
@@ -59,7 +58,7 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   arrivals_.reserve(capacity_);
   bank_queue_.resize(config.timing.nbk);
   returns_.reserve(capacity_);
-  if (refresh_on_) refresh_due_ = t_.tREFI, next_ = refresh_due_;
+  if (config.refresh) refresh_due_ = t_.tREFI, next_ = refresh_due_;
   plan_commands();
 }
 
@@ -71,7 +70,7 @@ void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLoca
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
   slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write, -1, -1};
   arrivals_.push_back(s);
-  next_arrival_ = std::min(next_arrival_, visible);  // visible cycles never decrease: the head's
+  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
   ++held_;
   next_ = std::min(next_, visible);
 }

@@ -110,7 +110,6 @@ class DramChannel {
   const DramScheduler& scheduler_;
   ChannelStats stats_;
   std::uint32_t capacity_, atom_bytes_, extra_latency_;
-  bool refresh_on_;
 
   std::vector<Request> slots_;
   std::vector<int> free_;
@@ -146,7 +145,7 @@ class DramChannel {
   Cycle step_limit_[kSteps] = {0, 0, 0, 0};
   Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
   std::uint32_t faw_pos_ = 0, acts_ = 0;
-  Cycle refresh_due_ = kNever;
+  Cycle refresh_due_ = kNever;         // next all-bank refresh; kNever when refresh is off
   // The minimum of command_ok_ as of the last bank or channel-limit change (commands,
   // assignments): a tick in which no command can issue (only arrivals or completions) skips
   // issue() and the per-bank pass. stale_banks_ marks the banks whose command_ok_ a change
