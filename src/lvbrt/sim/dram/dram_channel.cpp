@@ -20,6 +20,11 @@ void pop_front_done(std::vector<T>& v, std::size_t& head) {
   }
 }
 
+// Bank count rounded up to whole groups of kBankGroup.
+std::size_t padded_to_group(std::uint32_t banks) {
+  return (banks + DramChannel::kBankGroup - 1) / DramChannel::kBankGroup * DramChannel::kBankGroup;
+}
+
 }  // namespace
 
 const char* command_name(DramCommand c) {
@@ -42,21 +47,19 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       capacity_(config.sched_queue),
       atom_bytes_(derived.atom_bytes),
       extra_latency_(config.extra_latency),
-      refresh_on_(config.refresh),
       slots_(config.sched_queue),
       banks_(config.timing.nbk),
       bank_ready_(config.timing.nbk, kNever),
       bank_step_(config.timing.nbk, kStepActivate),
-      queued_for_bank_(config.timing.nbk, 0),
-      command_ok_(config.timing.nbk, kNever),
+      command_ok_(padded_to_group(config.timing.nbk), kNever),
       all_banks_(config.timing.nbk == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << config.timing.nbk) - 1) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   idle_banks_ = all_banks_;
   arrivals_.reserve(capacity_);
-  queue_.reserve(capacity_);
-  view_.reserve(capacity_);
+  bank_queue_.resize(config.timing.nbk);
   returns_.reserve(capacity_);
-  if (refresh_on_) refresh_due_ = t_.tREFI, next_ = refresh_due_;
+  if (config.refresh) refresh_due_ = t_.tREFI, next_ = refresh_due_;
+  plan_commands();
 }
 
 void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes,
@@ -65,8 +68,9 @@ void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLoca
   const int s = free_.back();
   free_.pop_back();
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
-  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write};
+  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write, -1, -1};
   arrivals_.push_back(s);
+  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
   ++held_;
   next_ = std::min(next_, visible);
 }
@@ -82,6 +86,7 @@ void DramChannel::deliver_returns(Cycle c, std::vector<DramCompletion>& done) {
     done.push_back({r.id, r.client, c});
   } while (++returns_head_ != returns_.size() && returns_[returns_head_].done <= c);
   pop_front_done(returns_, returns_head_);
+  next_return_ = returns_head_ != returns_.size() ? returns_[returns_head_].done : kNever;
 }
 
 // Arrivals become visible in order (their visible cycles never decrease).
@@ -90,24 +95,28 @@ void DramChannel::accept_arrivals(Cycle c) {
   while (n < arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[n])].arrival <= c) ++n;
   if (n == arrivals_head_) return;
   for (std::size_t i = arrivals_head_; i < n; ++i) {
-    const Request& r = slots_[static_cast<std::size_t>(arrivals_[i])];
-    queue_.push_back(arrivals_[i]);
-    view_.push_back({r.bank, r.row});
-    ++queued_for_bank_[r.bank];
+    const int s = arrivals_[i];
+    Request& r = slots_[static_cast<std::size_t>(s)];
+    bank_queue_[r.bank].push_back({r.row, s});
     queued_banks_ |= std::uint64_t{1} << r.bank;
+    r.older = newest_;
+    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
+    newest_ = s;
   }
   arrivals_head_ = n;
   pop_front_done(arrivals_, arrivals_head_);
+  next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
   assign_idle_banks();
 }
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
 // unblock another bank by starting the head). The row outcome is fixed here: the bank's
-// row buffer cannot change before this request's own commands. A scheduler only hands a bank
-// its own requests, so banks with none queued are not asked.
+// row buffer cannot change before this request's own commands. A bank is shown only its own
+// waiting requests (in arrival order, as the channel-wide queue filtered to the bank), so
+// banks with none waiting are not asked.
 void DramChannel::assign_idle_banks() {
   bool left_idle = true;
-  while (left_idle && !queue_.empty()) {
+  while (left_idle && queued_banks_ != 0) {
     // The banks to ask, in bank order. A pass changes only the banks it assigns, so the set
     // stays valid. Another pass can assign something only when this one left a candidate
     // idle and assigned another: an assigned bank is busy and the queue only shrinks, so
@@ -118,19 +127,20 @@ void DramChannel::assign_idle_banks() {
     for (; candidates != 0; candidates &= candidates - 1) {
       const auto b = static_cast<std::uint32_t>(std::countr_zero(candidates));
       Bank& bank = banks_[b];
-      assert(bank.current < 0 && queued_for_bank_[b] != 0);
-      const int k = scheduler_.pick(view_, b, bank.open_row);
+      std::vector<QueuedRequest>& waiting = bank_queue_[b];
+      assert(bank.current < 0 && !waiting.empty());
+      const int k = scheduler_.pick(waiting, bank.open_row, slots_[static_cast<std::size_t>(oldest_)].bank == b);
       if (k < 0) {
         left_idle = true;
         continue;
       }
-      const int s = queue_[static_cast<std::size_t>(k)];
-      queue_.erase(queue_.begin() + k);
-      view_.erase(view_.begin() + k);
+      const int s = waiting[static_cast<std::size_t>(k)].slot;
+      waiting.erase(waiting.begin() + k);
+      if (waiting.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
       bank.current = s;
       const Request& r = slots_[static_cast<std::size_t>(s)];
-      assert(r.bank == b && "a scheduler hands a bank only its own requests");
-      if (--queued_for_bank_[b] == 0) queued_banks_ &= ~(std::uint64_t{1} << b);
+      (r.older >= 0 ? slots_[static_cast<std::size_t>(r.older)].newer : oldest_) = r.newer;
+      (r.newer >= 0 ? slots_[static_cast<std::size_t>(r.newer)].older : newest_) = r.older;
       update_bank(b);
       ++*(r.write ? stats_.writes : stats_.reads);
       if (bank.open_row == r.row)
@@ -140,7 +150,7 @@ void DramChannel::assign_idle_banks() {
       else
         ++*stats_.row_conflicts;
       changed = true;
-      if (queue_.empty()) break;
+      if (queued_banks_ == 0) break;
     }
     left_idle = left_idle && changed;
   }
@@ -170,15 +180,6 @@ void DramChannel::update_bank(std::uint32_t b) {
   }
 }
 
-void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
-  limit[kStepRead] = rd_ok_;
-  limit[kStepWrite] = wr_ok_;
-  limit[kStepPrecharge] = 0;
-  limit[kStepActivate] = act_ok_;
-  if (t_.tFAW && acts_ >= 4)  // faw_pos_: oldest of the last four ACTs
-    limit[kStepActivate] = std::max(limit[kStepActivate], faw_[faw_pos_] + t_.tFAW);
-}
-
 // A bank's command is legal at cycle c exactly when c >= command_ok_[b]: both its bank-level
 // cycle and its step's channel limit have passed. A bank's own cycle and step change only in
 // update_bank(), which marks the bank stale; a channel limit moves only in column() (RD/WR
@@ -186,16 +187,16 @@ void DramChannel::channel_limits(Cycle (&limit)[kSteps]) const {
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
 void DramChannel::plan_commands() {
-  Cycle limit[kSteps];
-  channel_limits(limit);
   for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
     const auto b = static_cast<std::size_t>(std::countr_zero(stale));
-    const Cycle ready = bank_ready_[b], channel = limit[bank_step_[b]];
+    const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
     command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
   }
   Cycle n = kNever;
-  for (const Cycle ok : command_ok_) n = std::min(n, ok);
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
   next_command_ = n;
+  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
 }
 
 void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
@@ -206,11 +207,14 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
     bank.wr_ok = c + d_.tRCDWR;
     bank.pre_ok = c + t_.tRAS;
     bank.act_ok = c + t_.tRC;
-    act_ok_ = c + t_.tRRD;
+    Cycle& act_limit = step_limit_[kStepActivate];
+    act_limit = c + t_.tRRD;
     stale_banks_ |= all_banks_ & ~column_banks_ & ~idle_banks_;  // the ACT limit moves (tRRD, tFAW): row steps
     faw_[faw_pos_] = c;
     faw_pos_ = (faw_pos_ + 1) % 4;
     ++acts_;
+    if (t_.tFAW && acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
+      act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
     ++*stats_.activates;
   } else {
     bank.open_row = kNoRow;
@@ -229,12 +233,12 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
   if (r.write) {
     bank.pre_ok = std::max(bank.pre_ok, c + d_.tWTP);
-    rd_ok_ = std::max(rd_ok_, c + d_.tWTR);
-    wr_ok_ = c + d_.col_to_col;
+    step_limit_[kStepRead] = std::max(step_limit_[kStepRead], c + d_.tWTR);
+    step_limit_[kStepWrite] = c + d_.col_to_col;
   } else {
     bank.pre_ok = std::max(bank.pre_ok, c + d_.tRTP);
-    rd_ok_ = c + d_.col_to_col;
-    wr_ok_ = std::max(wr_ok_, c + d_.tRTW);
+    step_limit_[kStepRead] = c + d_.col_to_col;
+    step_limit_[kStepWrite] = std::max(step_limit_[kStepWrite], c + d_.tRTW);
   }
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;
@@ -247,6 +251,7 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   const auto head = returns_.begin() + static_cast<std::ptrdiff_t>(returns_head_);
   while (pos != head && (pos - 1)->done > done) --pos;
   returns_.insert(pos, ret);
+  next_return_ = returns_[returns_head_].done;
   free_.push_back(bank.current);
   bank.current = -1;
   update_bank(b);
@@ -279,8 +284,8 @@ bool DramChannel::refresh_step(Cycle c) {
 }
 
 bool DramChannel::issue(Cycle c) {
-  if (c < cmd_ok_) return false;
-  if (refresh_on_ && c >= refresh_due_) {
+  assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
+  if (c >= refresh_due_) {
     refresh_step(c);
     return false;
   }
@@ -290,7 +295,11 @@ bool DramChannel::issue(Cycle c) {
   // and the first at or after prio_ wins. tick() planned after the last change, so
   // command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
-  for (std::uint32_t b = 0; b < nbk; ++b) legal_now |= std::uint64_t{command_ok_[b] <= c} << b;
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
+    std::uint64_t group = 0;
+    for (std::size_t k = 0; k < kBankGroup; ++k) group |= std::uint64_t{command_ok_[g + k] <= c} << k;
+    legal_now |= group << g;
+  }
   const std::uint64_t column_legal = legal_now & column_banks_, row_legal = legal_now & ~column_banks_;
   const auto first_from_prio = [this](std::uint64_t legal) {
     const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);

@@ -44,6 +44,11 @@ struct ChannelStats {
 
 class DramChannel {
  public:
+  /// The per-bank scans (and the facade's per-channel ones) run over whole groups of this many
+  /// entries: a fixed-width inner loop the compiler unrolls, one vector compare where the host
+  /// has it; see command_ok_.
+  static constexpr std::size_t kBankGroup = 8;
+
   DramChannel(const DramConfig& config, const DerivedTiming& derived, const DramScheduler& scheduler, ChannelStats stats);
 
   /// Room for another request (the queue holds requests until their last column command).
@@ -72,6 +77,7 @@ class DramChannel {
     std::uint16_t client;
     std::uint16_t atoms_left;
     bool write;
+    int older, newer;  // neighbours in the channel's arrival order while waiting (-1: none)
   };
   struct Bank {
     std::uint32_t open_row = kNoRow;
@@ -94,11 +100,9 @@ class DramChannel {
   void column(Cycle c, std::uint32_t b);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
-  void channel_limits(Cycle (&limit)[kSteps]) const;  // channel-level earliest cycle per step
   void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
   void refresh_next_command();  // plan_commands() after a state change
   bool refresh_step(Cycle c);
-  void update_next(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
 
   const DramTiming t_;
@@ -106,42 +110,53 @@ class DramChannel {
   const DramScheduler& scheduler_;
   ChannelStats stats_;
   std::uint32_t capacity_, atom_bytes_, extra_latency_;
-  bool refresh_on_;
 
   std::vector<Request> slots_;
   std::vector<int> free_;
   std::vector<int> arrivals_;         // slots not yet visible, in arrival order, from arrivals_head_
-  std::vector<int> queue_;            // visible, unassigned slots, oldest first
-  std::vector<QueuedRequest> view_;   // queue_ as the scheduler sees it
+  // Visible, unassigned requests: per bank oldest first (what the scheduler sees), and all of
+  // them in arrival order as a list through Request::older/newer (the channel's oldest is
+  // the head, for FCFS), so taking one moves no other.
+  std::vector<std::vector<QueuedRequest>> bank_queue_;
+  int oldest_ = -1, newest_ = -1;
   std::vector<Bank> banks_;
   // Per bank, kept in step with banks_ so the per-tick scans read two small arrays: the
-  // bank-level earliest cycle of the current request's next command (kNever when idle), that
-  // command's step, and how many visible unassigned requests target the bank.
+  // bank-level earliest cycle of the current request's next command (kNever when idle) and
+  // that command's step.
   std::vector<Cycle> bank_ready_;
   std::vector<std::uint8_t> bank_step_;
-  std::vector<std::uint32_t> queued_for_bank_;
   // Per bank, from the last plan_commands(): the earliest cycle its next command is legal at
   // bank and channel level, max(bank_ready_, the step's channel limit); kNever when idle.
+  // Padded with kNever to whole kBankGroups: a padding entry is never legal and never the
+  // minimum, so the scans over the padded array give the results of scans over the banks.
   std::vector<Cycle> command_ok_;
   std::uint64_t all_banks_;           // bits 0 .. nbk - 1
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
   std::uint64_t idle_banks_ = 0;      // bit b: bank b has no current request
-  std::uint64_t queued_banks_ = 0;    // bit b: queued_for_bank_[b] != 0
+  std::uint64_t queued_banks_ = 0;    // bit b: bank_queue_[b] is not empty
   // Entries before the heads are done; the vectors are compacted now and then (pop_front).
   std::vector<Return> returns_;       // reads and writes; completion cycles kept sorted
   std::size_t returns_head_ = 0, arrivals_head_ = 0;
   std::uint32_t held_ = 0;
   std::uint32_t prio_ = 0;            // round-robin start for command selection
-  Cycle cmd_ok_ = 0, act_ok_ = 0, rd_ok_ = 0, wr_ok_ = 0;
+  Cycle cmd_ok_ = 0;
+  // Channel-level earliest cycle per step: RD and WR (tCCD, turnarounds), none for PRE, ACT
+  // (tRRD and, when on, tFAW). Updated with the commands that move them.
+  Cycle step_limit_[kSteps] = {0, 0, 0, 0};
   Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
   std::uint32_t faw_pos_ = 0, acts_ = 0;
-  Cycle refresh_due_ = kNever;
+  Cycle refresh_due_ = kNever;         // next all-bank refresh; kNever when refresh is off
   // The minimum of command_ok_ as of the last bank or channel-limit change (commands,
   // assignments): a tick in which no command can issue (only arrivals or completions) skips
   // issue() and the per-bank pass. stale_banks_ marks the banks whose command_ok_ a change
   // has made out of date.
   Cycle next_command_ = kNever;
   std::uint64_t stale_banks_ = 0;
+  // What tick() tests: the head return's completion cycle, the head arrival's visible cycle
+  // (both kNever when none) and max(min(next_command_, refresh_due_), cmd_ok_), the first
+  // cycle in which issue() has work (plan_commands(); cmd_ok_ and refresh_due_ change only
+  // with a command or a refresh, which mark banks stale).
+  Cycle next_return_ = kNever, next_arrival_ = kNever, next_issue_ = kNever;
   Cycle next_ = kNever;
   std::vector<CommandRecord>* log_ = nullptr;
 };
@@ -155,31 +170,16 @@ inline void DramChannel::refresh_next_command() {
   stale_banks_ = 0;
 }
 
-inline void DramChannel::update_next(Cycle c) {
-  Cycle n = kNever;
-  if (returns_head_ != returns_.size()) n = returns_[returns_head_].done;
-  if (arrivals_head_ != arrivals_.size())
-    n = std::min(n, slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival);
-  if (refresh_on_) {
-    // While a refresh is due, the channel works on it every cycle the command bus allows.
-    n = std::min(n, std::max(refresh_due_, cmd_ok_));
-  }
-  if (!(refresh_on_ && c >= refresh_due_)) {
-    refresh_next_command();
-    if (next_command_ != kNever) n = std::min(n, std::max(next_command_, cmd_ok_));
-  }
-  next_ = std::max(n, c + 1);
-}
-
+// A tick does a part's work exactly when that part's cycle has come: the head return's
+// completion, the head arrival's visible cycle, the first cycle issue() has a command or a
+// refresh step (next_issue_). Each is kept current by the code that changes its inputs.
 inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
-  if (returns_head_ != returns_.size() && returns_[returns_head_].done <= c) deliver_returns(c, done);
-  if (arrivals_head_ != arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival <= c)
-    accept_arrivals(c);
-  // issue() finds a legal bank exactly when c >= next_command_, so a tick that only
-  // accepted arrivals or reported completions skips it (refresh has its own schedule).
+  if (next_return_ <= c) deliver_returns(c, done);
+  if (next_arrival_ <= c) accept_arrivals(c);
   refresh_next_command();
-  const bool freed = (refresh_on_ && c >= refresh_due_) || c >= next_command_ ? issue(c) : false;
-  update_next(c);
+  const bool freed = next_issue_ <= c && issue(c);
+  refresh_next_command();
+  next_ = std::max(c + 1, std::min({next_return_, next_arrival_, next_issue_}));
   return freed;
 }
 
