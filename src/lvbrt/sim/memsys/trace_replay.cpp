@@ -68,44 +68,27 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
   // Before the first tick a requester may issue at its first entry's own cycle.
   due_.reset(units, 0);
   for (std::size_t u = 0; u < units; ++u)
-    if (cursor_[u] != end_[u]) due_.set(u, pending_[cursor_[u]].not_before);
+    if (cursor_[u] != end_[u]) due_.set(u, pending_[cursor_[u]].cycle);
   next_ = next_due_ = due_.advance();
   due_current_ = true;
   system.engine().add(*this);
 }
 
-std::uint32_t TraceReplay::new_token(std::uint32_t position, Cycle issued) {
-  std::uint32_t t;
-  if (free_tokens_.empty()) {
-    t = static_cast<std::uint32_t>(token_issued_.size());
-    token_issued_.push_back(issued);
-    if (options_.record_entries) token_position_.push_back(position);
-  } else {
-    t = free_tokens_.back();
-    free_tokens_.pop_back();
-    token_issued_[t] = issued;
-    if (options_.record_entries) token_position_[t] = position;
-  }
-  return t;
-}
-
-void TraceReplay::answer_entry(std::uint32_t position, Cycle issued, Cycle now) {
+// Latency and, with record_entries, the entry's records; the counts are count_answers'.
+void TraceReplay::record_answer(std::uint32_t position, Cycle issued, Cycle now) {
+  latency_.add(now - issued);
   if (options_.record_entries) {
     const std::uint32_t i = trace_index_[position];
     ++answers_[i];
     answer_cycle_[i] = now;
   }
-  latency_.add(now - issued);
-  ++answered_;
-  ++answered_count_;
-  note_progress();
 }
 
-void TraceReplay::answer(std::uint32_t token, Cycle now) {
-  // Only the per-entry records need the position; not storing it otherwise keeps the token
-  // pool (thousands in flight on a streaming trace) smaller in the host cache.
-  answer_entry(options_.record_entries ? token_position_[token] : 0, token_issued_[token], now);
-  free_tokens_.push_back(token);
+void TraceReplay::count_answers(std::uint32_t n) {
+  answered_ += n;
+  answered_count_ += n;
+  // Progress is the engine's present time, the same for every answer taken in one visit.
+  note_progress();
 }
 
 void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
@@ -120,7 +103,7 @@ void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
 Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   if (blocked_[r] || cursor_[r] == end_[r]) return kNever;
   if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) return kNever;
-  return std::max(pending_[cursor_[r]].not_before, now + 1);
+  return std::max(pending_[cursor_[r]].cycle, now + 1);
 }
 
 void TraceReplay::visit(std::size_t r, Cycle now) {
@@ -136,10 +119,13 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
     // A token queued later lands behind the run, so nothing can overtake it.
     Cycle at = now;
     do {
-      answer(q.pop(), at++);
-      --outstanding_[r];
-      --in_flight_;
+      const std::uint32_t position = q.pop();
+      record_answer(position, pending_[position].cycle, at++);
     } while (q.ready(at));
+    const auto answers = static_cast<std::uint32_t>(at - now);
+    outstanding_[r] -= answers;
+    in_flight_ -= answers;
+    count_answers(answers);
     busy_until_[r] = at;
     last_taken_ = std::max(last_taken_, at - 1);
     return;
@@ -157,52 +143,61 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //  * the requester does nothing else in those cycles: it is not blocked (a retry notice
 //    needs an L1 tick), no answer is ready (the run stops at the response queue's head,
 //    which only an L1 tick or this requester's own lookup can lower) and the entries are
-//    due (the run stops at an entry with a later not_before, at a Stall, at the
+//    due (the run stops at an entry with a later cycle, at a Stall, at the
 //    max_outstanding limit or at the end of the trace);
 //  * nothing else reads what the run changes before the cycle it belongs to: counters and
 //    the latency histogram are sums, tokens are opaque names, and the L2 sees a request only
 //    from its ready cycle.
 void TraceReplay::issue_run(std::size_t r, Cycle now) {
+  if (blocked_[r]) return;
   L1Cache& l1 = *l1_[r];
   const TimedQueue<std::uint32_t>& q = *responses_[r];
   const Cycle quiet = l1.quiet_until(now);
+  const std::uint32_t first = cursor_[r], end = end_[r];
+  // Lookups that may still park a token (max_outstanding); outstanding_ never exceeds the limit.
+  std::uint32_t room = options_.max_outstanding ? options_.max_outstanding - outstanding_[r] : ~std::uint32_t{0};
+  // The run's counts, added once after it (sums: nothing reads them during the run).
+  std::uint32_t hits = 0, misses = 0, parked = 0;
+  bool stalled = false;
   Cycle at = now;
-  std::uint32_t pos = cursor_[r];
-  const std::uint32_t end = end_[r];
-  while (!blocked_[r] && pos != end) {
-    if (options_.max_outstanding && outstanding_[r] >= options_.max_outstanding) break;
-    const Pending& e = pending_[pos];
-    if (e.not_before > at) break;
-    // The token is taken only if the L1 parks it (a miss); the next free one is offered.
-    const std::uint32_t token =
-        free_tokens_.empty() ? static_cast<std::uint32_t>(token_issued_.size()) : free_tokens_.back();
-    const AccessResult res = l1.access(e.addr, token, at);
+  std::uint32_t pos = first;
+  while (pos != end && room != 0) {
+    Pending& e = pending_[pos];
+    if (e.cycle > at) break;
+    // The entry's position is its token: unique while it is in flight.
+    const AccessResult res = l1.access(e.addr, pos, at);
     if (res == AccessResult::kStall) {
-      ++stalls_;
-      blocked_[r] = 1;
+      stalled = true;
       ++at;
       break;
     }
     // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
     // that many streams, and the next entry's load was the front end's main stall.
     if (pos + kPrefetchAhead < end) __builtin_prefetch(&pending_[pos + kPrefetchAhead]);
-    ++issued_;
     if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
     if (res == AccessResult::kHit) {
-      ++hits_;
-      answer_entry(pos, at, at + hit_latency_[r]);
+      ++hits;
+      record_answer(pos, at, at + hit_latency_[r]);
     } else {
-      ++(res == AccessResult::kMiss ? misses_ : merged_);
-      new_token(pos, at);
-      ++outstanding_[r];
-      ++in_flight_;
+      misses += res == AccessResult::kMiss;
+      ++parked;
+      --room;
+      e.cycle = at;  // the entry is due no more; its cycle field now holds the issue cycle
     }
     ++pos;
     ++at;
     if (at >= quiet || at >= q.next_ready()) break;
   }
-  cursor_[r] = pos;
   if (at == now) return;  // nothing issued
+  cursor_[r] = pos;
+  issued_ += pos - first;
+  hits_ += hits;
+  misses_ += misses;
+  merged_ += parked - misses;
+  outstanding_[r] += parked;
+  in_flight_ += parked;
+  if (hits) count_answers(hits);
+  if (stalled) ++stalls_, blocked_[r] = 1;
   busy_until_[r] = at;
   last_taken_ = std::max(last_taken_, at - 1);
 }

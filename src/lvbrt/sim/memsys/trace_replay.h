@@ -34,8 +34,9 @@ struct ReplayOptions {
 /// state lives in parallel arrays; each requester keeps the earliest cycle it can have work
 /// (its key in `due_`), lowered by its L1's response queue through on_input, so a tick visits
 /// only the requesters that are due (under `--no-skip`, all of them) and finds them, and the
-/// next due cycle, without a pass over all requesters. In-flight requests carry a small
-/// pool slot as their token, which holds the issue cycle for the latency histogram.
+/// next due cycle, without a pass over all requesters. An in-flight request's token is its
+/// entry's position in the grouped trace, whose cycle field then holds the issue cycle for
+/// the latency histogram.
 class TraceReplay final : public Component {
  public:
   /// Adds itself to the system's engine (after the caches). The trace must outlive it.
@@ -60,16 +61,15 @@ class TraceReplay final : public Component {
 
  private:
   struct Pending {  // one trace entry, in its requester's issue order
-    Cycle not_before;
+    Cycle cycle;  // not before this cycle; once the entry is parked in a RAB row, its issue cycle
     std::uint64_t addr;
   };
   void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
   void visit_and_reschedule(std::size_t r, Cycle now);  // visit, then r's next due cycle
   void issue_run(std::size_t r, Cycle now);    // its lookups from cycle now that nothing can come between
   Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
-  void answer(std::uint32_t token, Cycle now);
-  void answer_entry(std::uint32_t position, Cycle issued, Cycle now);
-  std::uint32_t new_token(std::uint32_t position, Cycle issued);
+  void record_answer(std::uint32_t position, Cycle issued, Cycle now);  // one answer's latency and records
+  void count_answers(std::uint32_t n);  // the counts of the answers one visit took
 
   MemorySystem& system_;
   std::span<const TraceEntry> trace_;
@@ -89,9 +89,6 @@ class TraceReplay final : public Component {
   // All entries grouped by requester, each group in file order.
   std::unique_ptr<Pending[]> pending_;
   std::vector<std::uint32_t> trace_index_;   // position -> trace index (record_entries only)
-  // In-flight tokens: issue cycle and (record_entries only) position, with a free list.
-  std::vector<Cycle> token_issued_;
-  std::vector<std::uint32_t> token_position_, free_tokens_;
   // Per trace entry (record_entries only).
   std::vector<std::uint8_t> answers_;
   std::vector<Cycle> answer_cycle_;
