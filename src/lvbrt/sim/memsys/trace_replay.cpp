@@ -112,33 +112,42 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
   TimedQueue<std::uint32_t>& q = *responses_[r];
-  if (q.ready(now)) {
-    // Answers have priority over new input and are taken one per cycle, so the queued tokens
-    // that are ready by their turn (a replayed row: one cycle apart) are answered in the
-    // following cycles whatever else happens; take that whole run now, each at its own cycle.
-    // A token queued later lands behind the run, so nothing can overtake it.
-    Cycle at = now;
-    do {
-      const std::uint32_t position = q.pop();
-      record_answer(position, pending_[position].cycle, at++);
-    } while (q.ready(at));
-    const auto answers = static_cast<std::uint32_t>(at - now);
-    outstanding_[r] -= answers;
-    in_flight_ -= answers;
-    count_answers(answers);
-    busy_until_[r] = at;
-    last_taken_ = std::max(last_taken_, at - 1);
+  if (!q.ready(now)) {
+    if (!blocked_[r]) issue_run(r, now, l1_[r]->quiet_until(now));
     return;
   }
-  issue_run(r, now);
+  // Answers have priority over new input and are taken one per cycle, so the queued tokens
+  // that are ready by their turn (a replayed row: one cycle apart) are answered in the
+  // following cycles whatever else happens; take that whole run now, each at its own cycle.
+  // A token queued later lands behind the run, so nothing can overtake it.
+  Cycle at = now;
+  do {
+    const std::uint32_t position = q.pop();
+    record_answer(position, pending_[position].cycle, at++);
+  } while (q.ready(at));
+  const auto answers = static_cast<std::uint32_t>(at - now);
+  outstanding_[r] -= answers;
+  in_flight_ -= answers;
+  count_answers(answers);
+  busy_until_[r] = at;
+  last_taken_ = std::max(last_taken_, at - 1);
+  // The lookups after the run are issue_run's too when they come before the L1's next tick:
+  // no answer is ready at the run's end (it stopped there) and none can be pushed for it
+  // without a tick; the retry notices ready by then were all queued by past ticks, and the
+  // per-cycle requester would have taken them, at no cost, in the run's cycles.
+  const Cycle quiet = l1_[r]->quiet_until(now);
+  if (at >= quiet) return;
+  while (retry.ready(at)) retry.pop(), blocked_[r] = 0;
+  if (!blocked_[r]) issue_run(r, at, quiet);
 }
 
-// The requester's next lookups, from cycle now on, one per cycle while each would be made in
-// its own cycle anyway, taken in this one visit. Why this gives the per-cycle results:
+// The requester's next lookups, from cycle `from` on (the visit's cycle now or the end of the
+// answers it took), one per cycle while each would be made in its own cycle anyway, taken in
+// this one visit. Why this gives the per-cycle results:
 //  * a lookup at cycle c depends on the L1's tags and RAB rows, which change only by this
 //    requester's own lookups (each L1 has one owner) and by the L1's ticks; the first L1
-//    tick after now is not before quiet_until(now) (fills are pushed by the L2 with a known
-//    lead, replay ends are known), so every lookup before it sees exactly what it would see
+//    tick after now is not before `quiet` = quiet_until(now) (fills are pushed by the L2 with
+//    a known lead, replay ends are known), so every lookup before it sees exactly what it would see
 //    in its own cycle, and what it sends (a miss's request, ready at c + hop) is the same;
 //  * the requester does nothing else in those cycles: it is not blocked (a retry notice
 //    needs an L1 tick), no answer is ready (the run stops at the response queue's head,
@@ -148,18 +157,16 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //  * nothing else reads what the run changes before the cycle it belongs to: counters and
 //    the latency histogram are sums, tokens are opaque names, and the L2 sees a request only
 //    from its ready cycle.
-void TraceReplay::issue_run(std::size_t r, Cycle now) {
-  if (blocked_[r]) return;
+void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
   const TimedQueue<std::uint32_t>& q = *responses_[r];
-  const Cycle quiet = l1.quiet_until(now);
   const std::uint32_t first = cursor_[r], end = end_[r];
   // Lookups that may still park a token (max_outstanding); outstanding_ never exceeds the limit.
   std::uint32_t room = options_.max_outstanding ? options_.max_outstanding - outstanding_[r] : ~std::uint32_t{0};
   // The run's counts, added once after it (sums: nothing reads them during the run).
   std::uint32_t hits = 0, misses = 0, parked = 0;
   bool stalled = false;
-  Cycle at = now;
+  Cycle at = from;
   std::uint32_t pos = first;
   while (pos != end && room != 0) {
     Pending& e = pending_[pos];
@@ -188,7 +195,7 @@ void TraceReplay::issue_run(std::size_t r, Cycle now) {
     ++at;
     if (at >= quiet || at >= q.next_ready()) break;
   }
-  if (at == now) return;  // nothing issued
+  if (at == from) return;  // nothing issued
   cursor_[r] = pos;
   issued_ += pos - first;
   hits_ += hits;

@@ -66,7 +66,7 @@ class TraceReplay final : public Component {
   };
   void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
   void visit_and_reschedule(std::size_t r, Cycle now);  // visit, then r's next due cycle
-  void issue_run(std::size_t r, Cycle now);    // its lookups from cycle now that nothing can come between
+  void issue_run(std::size_t r, Cycle from, Cycle quiet);  // its lookups from cycle from on that nothing can come between (r not blocked)
   Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
   void record_answer(std::uint32_t position, Cycle issued, Cycle now);  // one answer's latency and records
   void count_answers(std::uint32_t n);  // the counts of the answers one visit took
