@@ -47,6 +47,20 @@ class L1Cache final : public Component {
     return look_up(line, token, now);
   }
 
+  /// The line number of a byte address.
+  std::uint64_t line_of(std::uint64_t addr) const { return addr >> line_shift_; }
+  /// Right after access() returned Miss, until this cache's next tick: how many lookups of
+  /// that line would still join its row (MergedMiss) before one would Stall.
+  std::uint32_t missed_row_room() const { return rab_.room(waiting_row_); }
+  /// Right after access() returned Miss, until this cache's next tick: the owner's next
+  /// `count` lookups, all of that line, with the tokens first_token, first_token + 1, ...
+  /// (count <= missed_row_room()). Each joins the row, exactly as `count` calls of access()
+  /// would (MergedMiss, access() merging into the row missed last), in one call.
+  void join_missed_row(std::uint32_t first_token, std::uint32_t count) {
+    rab_.add_consecutive_waiters(waiting_row_, first_token, count);
+    *c_.accesses += count, *c_.merged_misses += count;
+  }
+
   /// Line requests to the L2 (line numbers); the L2 is their consumer.
   TimedQueue<std::uint64_t>& requests() { return requests_; }
   const TimedQueue<std::uint64_t>& requests() const { return requests_; }

@@ -49,6 +49,19 @@ class MshrFile {
     ++en.count;
     return true;
   }
+  /// How many more waiters entry e can park.
+  std::uint32_t room(int e) const {
+    const Entry& en = entries_[static_cast<std::size_t>(e)];
+    return per_ - (en.head + en.count);
+  }
+  /// Parks the waiters first, first + 1, ..., first + n - 1. Precondition: n <= room(e).
+  void add_consecutive_waiters(int e, std::uint32_t first, std::uint32_t n) {
+    Entry& en = entries_[static_cast<std::size_t>(e)];
+    assert(n <= per_ - (en.head + en.count));
+    std::uint32_t* out = &waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count];
+    for (std::uint32_t i = 0; i < n; ++i) out[i] = first + i;
+    en.count += n;
+  }
   bool entry_full(int e) const {
     const Entry& en = entries_[static_cast<std::size_t>(e)];
     return en.head + en.count >= per_;

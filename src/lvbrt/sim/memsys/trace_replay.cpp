@@ -168,6 +168,13 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   bool stalled = false;
   Cycle at = from;
   std::uint32_t pos = first;
+  // Once per looked-up entry: 48 requesters read 48 interleaved runs; the hardware prefetcher
+  // does not keep up with that many streams, and the next entry's load was the front end's
+  // main stall.
+  const auto looked_up = [&](std::uint32_t p, AccessResult res) {
+    if (p + kPrefetchAhead < end) __builtin_prefetch(&pending_[p + kPrefetchAhead]);
+    if (options_.record_entries) outcomes_[trace_index_[p]] = res;
+  };
   while (pos != end && room != 0) {
     Pending& e = pending_[pos];
     if (e.cycle > at) break;
@@ -178,10 +185,7 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
       ++at;
       break;
     }
-    // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
-    // that many streams, and the next entry's load was the front end's main stall.
-    if (pos + kPrefetchAhead < end) __builtin_prefetch(&pending_[pos + kPrefetchAhead]);
-    if (options_.record_entries) outcomes_[trace_index_[pos]] = res;
+    looked_up(pos, res);
     if (res == AccessResult::kHit) {
       ++hits;
       record_answer(pos, at, at + hit_latency_[r]);
@@ -193,7 +197,28 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
     }
     ++pos;
     ++at;
-    if (at >= quiet || at >= q.next_ready()) break;
+    const Cycle stop = std::min(quiet, q.next_ready());
+    if (at >= stop) break;
+    if (res == AccessResult::kMiss && pos != end && l1.line_of(pending_[pos].addr) == l1.line_of(e.addr)) {
+      // The entries after a miss usually look up the same line: each joins the new row while
+      // it has room (L1Cache::join_missed_row), which pushes nothing and changes neither the
+      // L1's next tick nor the response queue's head, so `stop` holds for them all and the
+      // due ones before it are joined in one call.
+      const std::uint64_t line = l1.line_of(e.addr);
+      const std::uint32_t most = std::min({room, l1.missed_row_room(), end - pos});
+      std::uint32_t n = 0;
+      for (; n < most && at + n < stop; ++n) {
+        Pending& next = pending_[pos + n];
+        if (next.cycle > at + n || l1.line_of(next.addr) != line) break;
+        next.cycle = at + n;
+        looked_up(pos + n, AccessResult::kMergedMiss);
+      }
+      if (n != 0) {
+        l1.join_missed_row(pos, n);
+        pos += n, at += n, parked += n, room -= n;
+        if (at >= stop) break;
+      }
+    }
   }
   if (at == from) return;  // nothing issued
   cursor_[r] = pos;
