@@ -205,9 +205,10 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
       // L1's next tick nor the response queue's head, so `stop` holds for them all and the
       // due ones before it are joined in one call.
       const std::uint64_t line = l1.line_of(e.addr);
-      const std::uint32_t most = std::min({room, l1.missed_row_room(), end - pos});
+      const std::uint32_t most = static_cast<std::uint32_t>(
+          std::min<std::uint64_t>({room, l1.missed_row_room(), end - pos, stop - at}));  // stop > at here
       std::uint32_t n = 0;
-      for (; n < most && at + n < stop; ++n) {
+      for (; n < most; ++n) {
         Pending& next = pending_[pos + n];
         if (next.cycle > at + n || l1.line_of(next.addr) != line) break;
         next.cycle = at + n;
