@@ -36,5 +36,19 @@ TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
   }
 }
 
+TEST(MshrFile, ConsecutiveWaitersAreParkedInOrderAndCountAgainstTheRoom) {
+  MshrFile file(2, 6);
+  const int e = file.allocate(7);
+  ASSERT_TRUE(file.add_waiter(e, 100));
+  EXPECT_EQ(file.room(e), 5u);
+  file.add_consecutive_waiters(e, 40, 3);
+  EXPECT_EQ(file.room(e), 2u);
+  EXPECT_EQ(file.waiting(e), 4u);
+  EXPECT_EQ(file.pop_waiter(e), 100u);
+  const auto rest = file.take_waiters(e);
+  EXPECT_EQ(std::vector<std::uint32_t>(rest.begin(), rest.end()), (std::vector<std::uint32_t>{40, 41, 42}));
+  EXPECT_EQ(file.room(e), 2u) << "taken waiters do not free their slots until the entry is released";
+}
+
 }  // namespace
 }  // namespace lvbrt::sim

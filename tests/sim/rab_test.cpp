@@ -160,6 +160,41 @@ TEST(Rab, NoFreeRowStallsUntilOneDrains) {
   for (const auto& [t, k] : r.owner.answers) EXPECT_EQ(k, 1) << t;
 }
 
+// The front end joins the lookups that follow a miss of the same line in one call; it must
+// leave the cache exactly as the single lookups do (counters, room, replayed tokens).
+TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
+  const std::uint32_t per_row = 5;
+  const std::uint64_t addr = 0x2000, line = addr / 64;
+  StatsRegistry stats;
+  L1Cache single("single", ClockDomain(1000), small_l1(4, per_row), CacheCounters::registered(stats, "l1.a"));
+  L1Cache joined("joined", ClockDomain(1000), small_l1(4, per_row), CacheCounters::registered(stats, "l1.b"));
+  for (L1Cache* l1 : {&single, &joined}) ASSERT_EQ(l1->access(addr, 0, 0), AccessResult::kMiss);
+  EXPECT_EQ(joined.missed_row_room(), per_row - 1);
+  EXPECT_EQ(joined.line_of(addr + 8), line);
+  for (std::uint32_t t = 1; t <= 2; ++t) EXPECT_EQ(single.access(addr + 8 * t, t, t), AccessResult::kMergedMiss);
+  joined.join_missed_row(1, 2);
+  EXPECT_EQ(joined.missed_row_room(), per_row - 3);
+  // The rest through access() on both, up to the Stall of a full row.
+  for (L1Cache* l1 : {&single, &joined}) {
+    for (std::uint32_t t = 3; t < per_row; ++t) EXPECT_EQ(l1->access(addr + 8 * t, t, t), AccessResult::kMergedMiss);
+    EXPECT_EQ(l1->access(addr, per_row, per_row), AccessResult::kStall);
+  }
+  for (const char* k : {"accesses", "misses", "merged_misses", "stalls"})
+    EXPECT_EQ(stats.value(std::string("l1.a.") + k), stats.value(std::string("l1.b.") + k)) << k;
+  // The fill replays the same tokens at the same cycles.
+  for (L1Cache* l1 : {&single, &joined}) {
+    l1->fills().push_ready(30, line);
+    l1->tick(30);
+  }
+  ASSERT_EQ(single.responses().size(), per_row);
+  ASSERT_EQ(joined.responses().size(), per_row);
+  for (std::uint32_t t = 0; t < per_row; ++t) {
+    EXPECT_EQ(single.responses().next_ready(), joined.responses().next_ready());
+    EXPECT_EQ(single.responses().pop(), t);
+    EXPECT_EQ(joined.responses().pop(), t);
+  }
+}
+
 TEST(L2Mshr, TwoL1sMissingOneLineShareOneDramRead) {
   MemoryConfig cfg;
   const std::vector<TraceEntry> trace{{0, 0, 0x12340}, {0, 1, 0x12348}, {5, 2, 0x12350}};
