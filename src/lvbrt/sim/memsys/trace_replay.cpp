@@ -146,9 +146,10 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 // this one visit. Why this gives the per-cycle results:
 //  * a lookup at cycle c depends on the L1's tags and RAB rows, which change only by this
 //    requester's own lookups (each L1 has one owner) and by the L1's ticks; the first L1
-//    tick after now is not before `quiet` = quiet_until(now) (fills are pushed by the L2 with
-//    a known lead, replay ends are known), so every lookup before it sees exactly what it would see
-//    in its own cycle, and what it sends (a miss's request, ready at c + hop) is the same;
+//    tick after now is not before `quiet` = quiet_until(now) (fills are pushed by the L2
+//    with a known lead, replay ends are known), so every lookup before it sees exactly what
+//    it would see in its own cycle, and what it sends (a miss's request, ready at c + hop) is
+//    the same;
 //  * the requester does nothing else in those cycles: it is not blocked (a retry notice
 //    needs an L1 tick), no answer is ready (the run stops at the response queue's head,
 //    which only an L1 tick or this requester's own lookup can lower) and the entries are

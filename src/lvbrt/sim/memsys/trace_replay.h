@@ -4,7 +4,8 @@
 // input, tni-simulator.md §3) or issues its next entry; after a Stall it waits for the L1's
 // retry notice instead of polling, so stalled stretches cost no host time. Work whose cycles
 // nothing can come between is taken in one visit: a run of replayed answers, and a run of
-// lookups until the L1's next tick or answer (TraceReplay::issue_run has the argument).
+// lookups until the L1's next tick or answer (TraceReplay::issue_run has the argument), also
+// right after a run of answers when the L1's next tick comes later.
 
 #include <cstdint>
 #include <iosfwd>
