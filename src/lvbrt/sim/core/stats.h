@@ -18,11 +18,13 @@ class Histogram {
  public:
   explicit Histogram(std::uint64_t exact_limit = 4096) : bins_(exact_limit + 1, 0) {}
 
-  void add(std::uint64_t v) {
-    ++count_;
-    sum_ += v;
+  void add(std::uint64_t v) { add(v, 1); }
+  /// n samples of the value v at once (a run of answers with one latency).
+  void add(std::uint64_t v, std::uint64_t n) {
+    count_ += n;
+    sum_ += v * n;
     if (v > max_) max_ = v;
-    ++bins_[v < bins_.size() - 1 ? v : bins_.size() - 1];
+    bins_[v < bins_.size() - 1 ? v : bins_.size() - 1] += n;
   }
   std::uint64_t count() const { return count_; }
   std::uint64_t max() const { return max_; }

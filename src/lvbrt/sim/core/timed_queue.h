@@ -87,6 +87,26 @@ class TimedQueue {
     assert(size_);
     return slots_[head_].value;
   }
+  /// Pops what a consumer taking one entry per cycle from cycle `at` takes without a gap: the
+  /// head if it is ready at `at`, then each next entry if it is ready by its turn (at + 1, at
+  /// + 2, ...). Calls f(value, cycle) for each, in order, and returns the cycle after the
+  /// last one (`at` when the head is not ready). f must not push to or pop this queue; the
+  /// loop keeps the ring's position in locals, which the stores f makes cannot alias.
+  template <class F>
+  Cycle take_run(Cycle at, F&& f) {
+    const Slot* slots = slots_.data();
+    const std::size_t capacity = slots_.size();
+    std::size_t head = head_, size = size_;
+    while (size != 0 && slots[head].ready <= at) {
+      f(slots[head].value, at);
+      ++at;
+      --size;
+      if (++head == capacity) head = 0;
+    }
+    head_ = head, size_ = size;
+    return at;
+  }
+
   T pop() {
     assert(size_);
     T v = slots_[head_].value;

@@ -77,11 +77,13 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
 // Latency and, with record_entries, the entry's records; the counts are count_answers'.
 void TraceReplay::record_answer(std::uint32_t position, Cycle issued, Cycle now) {
   latency_.add(now - issued);
-  if (options_.record_entries) {
-    const std::uint32_t i = trace_index_[position];
-    ++answers_[i];
-    answer_cycle_[i] = now;
-  }
+  if (options_.record_entries) record_entry(position, now);
+}
+
+void TraceReplay::record_entry(std::uint32_t position, Cycle now) {
+  const std::uint32_t i = trace_index_[position];
+  ++answers_[i];
+  answer_cycle_[i] = now;
 }
 
 void TraceReplay::count_answers(std::uint32_t n) {
@@ -120,11 +122,20 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // that are ready by their turn (a replayed row: one cycle apart) are answered in the
   // following cycles whatever else happens; take that whole run now, each at its own cycle.
   // A token queued later lands behind the run, so nothing can overtake it.
-  Cycle at = now;
-  do {
-    const std::uint32_t position = q.pop();
-    record_answer(position, pending_[position].cycle, at++);
-  } while (q.ready(at));
+  // A row's answers usually share one latency (issued and answered in consecutive cycles):
+  // the histogram takes each stretch of equal latencies as one add (it is a sum).
+  Cycle latency = 0;
+  std::uint64_t same = 0;
+  const Cycle at = q.take_run(now, [&](std::uint32_t position, Cycle c) {
+    const Cycle l = c - pending_[position].cycle;
+    if (l != latency) {
+      if (same) latency_.add(latency, same);
+      latency = l, same = 0;
+    }
+    ++same;
+    if (options_.record_entries) record_entry(position, c);
+  });
+  latency_.add(latency, same);
   const auto answers = static_cast<std::uint32_t>(at - now);
   outstanding_[r] -= answers;
   in_flight_ -= answers;

@@ -70,6 +70,7 @@ class TraceReplay final : public Component {
   void issue_run(std::size_t r, Cycle from, Cycle quiet);  // its lookups from cycle from on that nothing can come between (r not blocked)
   Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
   void record_answer(std::uint32_t position, Cycle issued, Cycle now);  // one answer's latency and records
+  void record_entry(std::uint32_t position, Cycle now);  // an answer's per-entry records (record_entries only)
   void count_answers(std::uint32_t n);  // the counts of the answers one visit took
 
   MemorySystem& system_;
