@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <ostream>
+#include <utility>
+#include <vector>
 
 #include "lvbrt/sim/core/engine.h"
 #include "lvbrt/sim/core/stats.h"
@@ -38,6 +40,28 @@ TEST(TimedQueue, EntryPushedAtTIsVisibleAtTPlusDelayAndCapacityIsBounded) {
     EXPECT_EQ(q.front(), 43);
     EXPECT_TRUE(q.can_push());
   }
+}
+
+// take_run pops what a consumer taking one entry per cycle takes without a gap: the head if
+// it is ready, then each entry that is ready by its turn; it stops at the first one that is not
+// (here the 4th, ready at 20 while its turn is 13) and leaves it queued, with the ring wrapped.
+TEST(TimedQueue, TakeRunPopsTheEntriesReadyByTheirTurn) {
+  TimedQueue<int> q(4, 1);
+  q.push_ready(1, 0);
+  EXPECT_EQ(q.pop(), 0);  // the run below starts one slot into the ring, so it wraps
+  q.push_ready(10, 1);
+  q.push_ready(10, 2);
+  q.push_ready(12, 3);
+  q.push_ready(20, 4);
+  std::vector<std::pair<int, Cycle>> taken;
+  const auto take = [&](int v, Cycle c) { taken.push_back({v, c}); };
+  EXPECT_EQ(q.take_run(9, take), 9u);  // head not ready: nothing taken
+  EXPECT_TRUE(taken.empty());
+  EXPECT_EQ(q.take_run(10, take), 13u);
+  EXPECT_EQ(taken, (std::vector<std::pair<int, Cycle>>{{1, 10}, {2, 11}, {3, 12}}));
+  ASSERT_EQ(q.size(), 1u);
+  EXPECT_EQ(q.front(), 4);
+  EXPECT_EQ(q.next_ready(), 20u);
 }
 
 // Counts down bursts of work separated by idle gaps; forwards tokens to a sink through a
@@ -147,6 +171,21 @@ TEST(Stats, CountersAreSharedByNameAndNestInJson) {
   EXPECT_EQ(j["lat"]["p50"], 50);
   EXPECT_DOUBLE_EQ(j["lat"]["mean"].get<double>(), 50.5);
   EXPECT_THROW(s.gauge("l1.trv.hits"), std::logic_error);
+}
+
+// add(v, n) is n single adds of v: count, mean, quantiles, max, the overflow bin included.
+TEST(Stats, HistogramAddOfNSamplesEqualsNSingleAdds) {
+  Histogram bulk(16), single(16);
+  const std::pair<std::uint64_t, std::uint64_t> runs[] = {{3, 5}, {7, 1}, {3, 2}, {40, 3}, {0, 4}};
+  for (const auto& [v, n] : runs) {
+    bulk.add(v, n);
+    for (std::uint64_t i = 0; i < n; ++i) single.add(v);
+  }
+  EXPECT_EQ(bulk.count(), 15u);
+  EXPECT_EQ(bulk.count(), single.count());
+  EXPECT_EQ(bulk.max(), 40u);
+  EXPECT_DOUBLE_EQ(bulk.mean(), single.mean());
+  for (const double q : {0.1, 0.3, 0.5, 0.7, 0.9, 1.0}) EXPECT_EQ(bulk.quantile(q), single.quantile(q)) << q;
 }
 
 }  // namespace
