@@ -24,7 +24,8 @@ class MemoryClient {
   virtual ~MemoryClient() = default;
   /// Request `id` finished at time t (the data is back at the memory side at t).
   virtual void on_complete(std::uint64_t id, Ps t) = 0;
-  /// A queue slot freed at time t after can_accept() had returned false to this client.
+  /// A queue slot freed at time t where can_accept() had returned false to this client (for
+  /// the DRAM: in the channel that refused it); once per refusal, however often refused.
   virtual void on_space(Ps t) = 0;
 };
 
@@ -35,7 +36,7 @@ class MemoryPort {
   /// Registers a client; its index goes into MemRequest::client.
   virtual std::uint16_t add_client(MemoryClient& client) = 0;
   /// Whether a request for addr would be accepted now. A false answer records `client` to be
-  /// told (on_space) when room appears.
+  /// told (on_space) when room appears where addr would go.
   virtual bool can_accept(std::uint64_t addr, std::uint16_t client) = 0;
   /// Accepts a request issued at time now; it becomes visible at the memory's next clock edge
   /// after now. Precondition: can_accept(r.addr, r.client).

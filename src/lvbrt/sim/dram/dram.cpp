@@ -4,6 +4,7 @@
 #include <bit>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 #include "lvbrt/sim/core/engine.h"
 
@@ -86,13 +87,25 @@ Dram::~Dram() = default;
 
 std::uint16_t Dram::add_client(MemoryClient& client) {
   clients_.push_back(&client);
-  wants_space_.push_back(0);
+  const std::size_t words = (clients_.size() + 63) / 64;
+  if (words != client_words_) {  // one more word per channel; the bits set so far are kept
+    std::vector<std::uint64_t> wider(channels_.size() * words, 0);
+    for (std::size_t ch = 0; ch < channels_.size(); ++ch)
+      for (std::size_t w = 0; w < client_words_; ++w) wider[ch * words + w] = refused_[ch * client_words_ + w];
+    refused_ = std::move(wider);
+    client_words_ = words;
+    to_notify_.assign(words, 0);
+  }
   return static_cast<std::uint16_t>(clients_.size() - 1);
 }
 
 bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
-  if (channels_[map_.channel(addr)].can_accept()) return true;
-  if (client < wants_space_.size() && !wants_space_[client]) wants_space_[client] = 1, ++waiting_clients_;
+  const std::size_t ch = map_.channel(addr);
+  if (channels_[ch].can_accept()) return true;
+  if (client < clients_.size()) {
+    refused_[ch * client_words_ + client / 64] |= std::uint64_t{1} << (client % 64);
+    any_refused_ = true;
+  }
   return false;
 }
 
@@ -123,7 +136,15 @@ void Dram::tick(Cycle now) {
     }
     for (; due != 0; due &= due - 1) {
       const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
-      freed |= channels_[i].tick(now, done_);
+      if (channels_[i].tick(now, done_)) {
+        freed = true;
+        if (any_refused_)
+          for (std::size_t w = 0; w < client_words_; ++w) {
+            std::uint64_t& waiting = refused_[i * client_words_ + w];
+            to_notify_[w] |= waiting;
+            waiting = 0;
+          }
+      }
       channel_next_[i] = channels_[i].next_active();
     }
   }
@@ -139,13 +160,11 @@ void Dram::tick(Cycle now) {
   }
   if (freed) {
     note_progress();
-    // The clients waiting, in index order; waiting_clients_ only saves the pass when none is.
-    for (std::size_t i = 0; waiting_clients_ != 0 && i < clients_.size(); ++i)
-      if (wants_space_[i]) {
-        wants_space_[i] = 0;
-        --waiting_clients_;
-        clients_[i]->on_space(clock().ps(now));
-      }
+    // The clients refused by a channel that freed a slot, in index order.
+    for (std::size_t w = 0; w < client_words_; ++w)
+      for (std::uint64_t m = std::exchange(to_notify_[w], 0); m != 0; m &= m - 1)
+        clients_[w * 64 + static_cast<std::size_t>(std::countr_zero(m))]->on_space(clock().ps(now));
+    any_refused_ = std::any_of(refused_.begin(), refused_.end(), [](std::uint64_t m) { return m != 0; });
   }
 }
 

@@ -60,8 +60,16 @@ class Dram final : public Component, public MemoryPort {
   // whole groups of DramChannel::kBankGroup, so the passes have fixed-width inner loops.
   std::vector<Cycle> channel_next_;
   std::vector<MemoryClient*> clients_;
-  std::vector<std::uint8_t> wants_space_;  // per client: told no, to be told on_space
-  std::size_t waiting_clients_ = 0;        // clients with wants_space_ set
+  // Per channel, the clients it refused that wait for on_space: client_words_ words of bits,
+  // bit c for client c. Only a slot freed in the channel that refused a client can turn its
+  // retry into an acceptance (a client retries only when told, and a refused retry changes
+  // nothing), so only that channel's frees tell it; the notified clients wake at the same
+  // cycles as when every free told every waiting client, and only the retries that were
+  // bound to be refused are gone.
+  std::vector<std::uint64_t> refused_;
+  std::vector<std::uint64_t> to_notify_;  // the clients to tell in this tick (client_words_ words)
+  std::size_t client_words_ = 0;
+  bool any_refused_ = false;              // some bit of refused_ may be set
   std::vector<DramCompletion> done_;
   Cycle next_ = kNever;
 };
