@@ -1,6 +1,6 @@
 #pragma once
 // Test helpers for sim/dram: a driver component that feeds a Dram in request order as fast
-// as it accepts, and records when each request completes.
+// as it accepts, and records when each request completes and when that was announced.
 
 #include <cstdint>
 #include <map>
@@ -44,16 +44,24 @@ class DramDriver final : public Component, public MemoryClient {
       ++next_;
     }
   }
+  // Completions are announced early (MemoryPort::on_complete): like a cache, the driver holds
+  // the data in flight, busy until the last completion cycle it was told of has been ticked,
+  // so a run ends when the last data lands.
   Cycle next_active() const override {
-    if (waiting_ || next_ == items_.size()) return kNever;
-    return ticked_ ? std::max(items_[next_].not_before, now_ + 1) : items_[next_].not_before;
+    const Cycle landing = landing_ > now_ ? landing_ : kNever;
+    if (waiting_ || next_ == items_.size()) return landing;
+    return std::min(landing, ticked_ ? std::max(items_[next_].not_before, now_ + 1) : items_[next_].not_before);
   }
-  bool busy() const override { return done_.size() < items_.size(); }
+  bool busy() const override { return done_.size() < items_.size() || landing_ > now_; }
   void dump(std::ostream& os) const override { os << "sent " << next_ << ", done " << done_.size(); }
   void on_complete(std::uint64_t id, Ps t) override {
     ++answers_[id];
-    done_[id] = clock().cycle_at_or_after(t);
+    const Cycle lands = clock().cycle_at_or_after(t);
+    done_[id] = lands;
+    announced_at_[id] = clock().cycle_at_or_after(engine_->now());
     order_.push_back(id);
+    landing_ = std::max(landing_, lands);
+    wake(lands);
   }
   void on_space(Ps t) override {
     waiting_ = false;
@@ -62,8 +70,10 @@ class DramDriver final : public Component, public MemoryClient {
 
   std::map<std::uint64_t, Cycle> done_;        // completion cycle per request index
   std::map<std::uint64_t, Cycle> enqueued_at_;  // cycle the driver enqueued it
+  std::map<std::uint64_t, Cycle> announced_at_;  // cycle of the on_complete call
   std::map<std::uint64_t, int> answers_;
-  std::vector<std::uint64_t> order_;            // completion order
+  std::vector<std::uint64_t> order_;            // announcement order
+  const Engine* engine_ = nullptr;              // for announced_at_
 
  private:
   Dram& dram_;
@@ -71,7 +81,7 @@ class DramDriver final : public Component, public MemoryClient {
   std::uint16_t client_ = 0;
   std::size_t next_ = 0;
   bool waiting_ = false, ticked_ = false;
-  Cycle now_ = 0;
+  Cycle now_ = 0, landing_ = 0;
 };
 
 /// One-channel DRAM, its driver and an engine; records channel 0's commands.
@@ -85,6 +95,7 @@ struct DramBench {
   DramBench(const DramConfig& cfg, std::vector<DramDriver::Item> items, bool skip = true)
       : dram(cfg, ClockDomain(1000), stats), driver(dram, std::move(items)), engine(EngineOptions{skip, 1'000'000'000}) {
     dram.set_command_log(0, &log);
+    driver.engine_ = &engine;
     engine.add(driver);
     engine.add(dram);
   }

@@ -83,6 +83,27 @@ TEST(DramBandwidth, StreamingReachesNinetyPercentOfPeakRandomRowsFarLess) {
   EXPECT_GT(r.stats.value("dram.ch0.row_conflicts"), lines * 3 / 4);
 }
 
+// The MemoryPort order for early announcements: among one kind (reads or writes), calls come
+// in order of completion cycle, equal cycles in channel order (what a delivery at completion
+// gave), and each is made at the request's last column command, its fixed offset earlier.
+void expect_announced_in_completion_order(const DramBench& b, const std::vector<Item>& items) {
+  const DramConfig& cfg = b.dram.config();
+  const DerivedTiming& d = b.dram.derived();
+  for (const bool write : {false, true}) {
+    SCOPED_TRACE(write ? "writes" : "reads");
+    std::pair<Cycle, std::uint32_t> last{0, 0};
+    for (const std::uint64_t id : b.driver.order_) {
+      if (items[id].write != write) continue;
+      const std::pair<Cycle, std::uint32_t> at{b.driver.done_.at(id), b.dram.address_map().channel(items[id].addr)};
+      EXPECT_LE(last, at) << id;
+      last = at;
+      EXPECT_EQ(b.driver.announced_at_.at(id) + (write ? cfg.timing.WL : cfg.timing.CL) + d.burst_cycles + cfg.extra_latency,
+                at.first)
+          << id;
+    }
+  }
+}
+
 // Random reads and writes over all channels: every request answered once, and ticking every
 // channel every cycle gives the same commands, completions and statistics as idle skipping.
 void expect_answered_once_and_skip_equals_no_skip(const DramConfig& cfg) {
@@ -98,6 +119,7 @@ void expect_answered_once_and_skip_equals_no_skip(const DramConfig& cfg) {
   EXPECT_FALSE(skip.dram.busy());
   EXPECT_EQ(skip.driver.done_, tick_all.driver.done_);
   EXPECT_EQ(skip.driver.order_, tick_all.driver.order_);
+  expect_announced_in_completion_order(skip, items);
   ASSERT_EQ(skip.log.size(), tick_all.log.size());
   for (std::size_t i = 0; i < skip.log.size(); ++i) {
     EXPECT_EQ(skip.log[i].cycle, tick_all.log[i].cycle) << i;
@@ -117,7 +139,7 @@ TEST(DramSystem, EveryRequestAnsweredOnceAndSkipEqualsNoSkip) {
 }
 
 // The channel scans its banks in groups of eight (DramChannel::kBankGroup): fewer banks than
-// a group and more than one group.
+// a group and more than one group; with extra latency, which the announcements carry.
 TEST(DramSystem, FourAndSixteenBanksAnsweredOnceAndSkipEqualsNoSkip) {
   for (const auto& [nbk, map] : {std::pair<std::uint32_t, const char*>{4, "RRRR.RRRRRRRR.RRRBBCCC.CCCSSSSS"},
                                  std::pair<std::uint32_t, const char*>{16, "RRRR.RRRRRRRR.RBBBBCCC.CCCSSSSS"}}) {
@@ -125,6 +147,7 @@ TEST(DramSystem, FourAndSixteenBanksAnsweredOnceAndSkipEqualsNoSkip) {
     cfg.sched_queue = 8;
     cfg.timing.nbk = nbk;
     cfg.map = map;
+    cfg.extra_latency = 7;
     SCOPED_TRACE(nbk);
     expect_answered_once_and_skip_equals_no_skip(cfg);
   }

@@ -48,6 +48,8 @@ TEST(DramTiming, ClosedBankReadIssuesTrcdAfterActivateAndCompletesClPlusBurstLat
     EXPECT_EQ(rds[0].cycle, acts[0].cycle + cfg.timing.tRCD);
     for (std::size_t i = 1; i < rds.size(); ++i) EXPECT_EQ(rds[i].cycle, rds[i - 1].cycle + d.col_to_col);
     EXPECT_EQ(b.driver.done_.at(0), rds.back().cycle + cfg.timing.CL + d.burst_cycles);
+    EXPECT_EQ(b.driver.announced_at_.at(0), rds.back().cycle) << "announced at the last column command";
+    EXPECT_EQ(b.engine.now(), b.dram.clock().ps(b.driver.done_.at(0))) << "the run lasts until the data lands";
     EXPECT_EQ(b.stats.value("dram.ch0.row_misses"), 1u);
     EXPECT_EQ(b.stats.value("dram.ch0.bytes"), bytes);
   }
@@ -194,6 +196,7 @@ TEST(DramTiming, WriteTurnaroundsFollowDerivedValues) {
   EXPECT_EQ(rds[0].cycle, std::max<Cycle>(wrs[0].cycle + d.tWTR, acts[0].cycle + cfg.timing.tRCD));
   EXPECT_EQ(pres[0].cycle, std::max({acts[0].cycle + cfg.timing.tRAS, wrs[0].cycle + d.tWTP, rds[0].cycle + d.tRTP}));
   EXPECT_EQ(b.driver.done_.at(0), wrs[0].cycle + cfg.timing.WL + d.burst_cycles);
+  EXPECT_EQ(b.driver.announced_at_.at(0), wrs[0].cycle);
 }
 
 TEST(DramTiming, RefreshClosesBanksAndBlocksForTrfc) {

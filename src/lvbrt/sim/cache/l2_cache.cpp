@@ -42,6 +42,11 @@ void L2Cache::on_input(std::uint32_t l1, Cycle ready) {
   }
 }
 
+// Called when the memory knows t, possibly well before it (MemoryPort::on_complete). The
+// L2 only reads, so the calls come in the order of t that returns_ needs, equal t in the
+// order a call at t would give; the entry's ready cycle does not depend on when it is
+// pushed, and until then it waits behind the earlier ones and is counted by busy() (its MSHR
+// and the queue), so the pops, and what the L2 does in every cycle, are those of a call at t.
 void L2Cache::on_complete(std::uint64_t id, Ps t) {
   returns_.push_ready(clock().cycle_after(t), static_cast<std::uint32_t>(id));
 }

@@ -22,7 +22,13 @@ struct MemRequest {
 class MemoryClient {
  public:
   virtual ~MemoryClient() = default;
-  /// Request `id` finished at time t (the data is back at the memory side at t).
+  /// Request `id` finishes at time t (the data is back at the memory side at t). The call
+  /// may come early, as soon as the memory knows t (the DRAM: at the request's last column
+  /// command), so t may lie in the future; from the call on, the data in flight is the
+  /// client's to account for (busy() until it lands). Calls to one client come in
+  /// nondecreasing t among its reads, equal t in the memory's fixed order (the DRAM: channel
+  /// index), the order a delivery at t would give; likewise among its writes. A read and a
+  /// write need not come in t order: a client that mixes them must not rely on it.
   virtual void on_complete(std::uint64_t id, Ps t) = 0;
   /// A queue slot freed at time t where can_accept() had returned false to this client (for
   /// the DRAM: in the channel that refused it); once per refusal, however often refused.

@@ -152,13 +152,22 @@ void Dram::tick(Cycle now) {
   for (std::size_t g = 0; g < channel_next_.size(); g += kGroup)
     for (std::size_t k = 0; k < kGroup; ++k) next = std::min(next, channel_next_[g + k]);
   next_ = next;
-  if (!done_.empty()) {
-    note_progress();
-    const Ps t = clock().ps(now);
-    for (const DramCompletion& d : done_) clients_[d.client]->on_complete(d.id, t);
-    done_.clear();
-  }
+  // Completions are announced at the last column command, with their future completion
+  // time (the MemoryPort contract). For one client they come in the order the per-cycle
+  // delivery at completion gave, which is what a client's FIFO needs: every read completes
+  // the same CL + burst + extra_latency cycles after its last column command, commands issue
+  // in increasing cycles and at most one per channel per cycle, and this pass visits channels
+  // in index order, so reads are announced in order of (completion cycle, channel), the
+  // delivery order. Writes, WL after their command, likewise among themselves; a read and a
+  // write can be announced out of completion order, which only a client that mixes them sees.
+  for (const DramCompletion& d : done_) clients_[d.client]->on_complete(d.id, clock().ps(d.cycle));
+  done_.clear();
   if (freed) {
+    // Also the progress of the requests just announced: their last column command freed
+    // their slot (DramChannel::tick), so no announcement comes without this note. None is
+    // made when the data lands any more; the client makes its own then (the L2 at the fill,
+    // within its MSHR count of cycles), so the watchdog, which needs a busy stretch with no
+    // progress as long as its limit (1 ms), sees no difference in a run that moves.
     note_progress();
     // The clients refused by a channel that freed a slot, in index order.
     for (std::size_t w = 0; w < client_words_; ++w)
@@ -174,7 +183,7 @@ bool Dram::busy() const {
 
 void Dram::dump(std::ostream& os) const {
   for (std::size_t i = 0; i < channels_.size(); ++i)
-    os << "ch" << i << ": held " << channels_[i].held() << ", in flight " << channels_[i].in_flight() << ", next "
+    os << "ch" << i << ": held " << channels_[i].held() << ", next "
        << (channels_[i].next_active() == kNever ? std::string("never") : std::to_string(channels_[i].next_active()))
        << (i + 1 < channels_.size() ? "; " : "");
 }

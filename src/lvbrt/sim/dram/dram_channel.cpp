@@ -57,7 +57,6 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   idle_banks_ = all_banks_;
   arrivals_.reserve(capacity_);
   bank_queue_.resize(config.timing.nbk);
-  returns_.reserve(capacity_);
   if (config.refresh) refresh_due_ = t_.tREFI, next_ = refresh_due_;
   plan_commands();
 }
@@ -77,16 +76,6 @@ void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLoca
 
 void DramChannel::log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
   if (log_) log_->push_back({c, cmd, bank, row, id});
-}
-
-void DramChannel::deliver_returns(Cycle c, std::vector<DramCompletion>& done) {
-  do {
-    const Return& r = returns_[returns_head_];
-    stats_.latency->add(c - r.arrival);
-    done.push_back({r.id, r.client, c});
-  } while (++returns_head_ != returns_.size() && returns_[returns_head_].done <= c);
-  pop_front_done(returns_, returns_head_);
-  next_return_ = returns_head_ != returns_.size() ? returns_[returns_head_].done : kNever;
 }
 
 // Arrivals become visible in order (their visible cycles never decrease).
@@ -226,8 +215,11 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
 }
 
 // A column command moves one atom; the request leaves the queue with its last one and its
-// data completes CL (WL) plus the burst's data cycles later.
-void DramChannel::column(Cycle c, std::uint32_t b) {
+// data completes CL (WL) plus the burst's data cycles later. Nothing after that command can
+// move the completion (refresh, later commands and the queue touch only requests still
+// held), so the request is handed over now with its completion cycle, and its latency, a
+// sum in the histogram, is counted now.
+void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
@@ -244,14 +236,9 @@ void DramChannel::column(Cycle c, std::uint32_t b) {
   *stats_.bus_busy_cycles += d_.burst_cycles;
   log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
   if (--r.atoms_left != 0) return;  // the bank's next step (the next column) is unchanged
-  const Cycle done = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
-  // Reads and writes complete at different offsets: keep the small list sorted by cycle.
-  Return ret{done, r.id, r.arrival, r.client};
-  auto pos = returns_.end();
-  const auto head = returns_.begin() + static_cast<std::ptrdiff_t>(returns_head_);
-  while (pos != head && (pos - 1)->done > done) --pos;
-  returns_.insert(pos, ret);
-  next_return_ = returns_[returns_head_].done;
+  const Cycle completes = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
+  stats_.latency->add(completes - r.arrival);
+  done.push_back({r.id, r.client, completes});
   free_.push_back(bank.current);
   bank.current = -1;
   update_bank(b);
@@ -283,7 +270,7 @@ bool DramChannel::refresh_step(Cycle c) {
   return true;
 }
 
-bool DramChannel::issue(Cycle c) {
+bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
   if (c >= refresh_due_) {
     refresh_step(c);
@@ -308,7 +295,7 @@ bool DramChannel::issue(Cycle c) {
   if (column_legal) {
     const std::uint32_t b = first_from_prio(column_legal);
     const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
-    column(c, b);
+    column(c, b, done);
     cmd_ok_ = c + 1;
     prio_ = b + 1 == nbk ? 0 : b + 1;
     if (freed) assign_idle_banks();

@@ -28,7 +28,8 @@ struct CommandRecord {
   std::uint64_t id;  ///< request id (0 for refresh)
 };
 
-/// A finished request, handed to the facade.
+/// A request whose last column command has issued, handed to the facade in that cycle:
+/// its data completes at `cycle`, later (CL or WL plus the burst and extra_latency).
 struct DramCompletion {
   std::uint64_t id;
   std::uint16_t client;
@@ -57,15 +58,16 @@ class DramChannel {
   void enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes, bool write,
                Cycle visible);
 
-  /// Does cycle c's work; finished requests are appended to `done`. Returns true when a queue
-  /// slot was freed in this cycle.
+  /// Does cycle c's work; a request whose last column command issues in c is appended to
+  /// `done` (at most one per tick, with its completion cycle). Returns true when a queue slot
+  /// was freed in this cycle, which is so whenever `done` grew.
   bool tick(Cycle c, std::vector<DramCompletion>& done);
   /// Earliest cycle after the last tick with work; kNever when empty (and refresh off).
   Cycle next_active() const { return next_; }
-  /// Holds requests (queued, being served or with data in flight).
-  bool busy() const { return held_ != 0 || returns_head_ != returns_.size(); }
+  /// Holds requests (queued or being served). A request's data in flight after its last
+  /// column command is the client's to hold (it has been told when it lands).
+  bool busy() const { return held_ != 0; }
   std::uint32_t held() const { return held_; }
-  std::size_t in_flight() const { return returns_.size() - returns_head_; }
 
   void set_command_log(std::vector<CommandRecord>* log) { log_ = log; }
 
@@ -86,18 +88,11 @@ class DramChannel {
   };
   // The command a bank's current request needs next; indexes the channel-level constraints.
   enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
-  struct Return {
-    Cycle done;
-    std::uint64_t id;
-    Cycle arrival;
-    std::uint16_t client;
-  };
 
-  void deliver_returns(Cycle c, std::vector<DramCompletion>& done);  // those done by cycle c
   void accept_arrivals(Cycle c);
   void assign_idle_banks();
-  bool issue(Cycle c);  // at most one command; true when a slot was freed
-  void column(Cycle c, std::uint32_t b);
+  bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
+  void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
   void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
@@ -134,9 +129,8 @@ class DramChannel {
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
   std::uint64_t idle_banks_ = 0;      // bit b: bank b has no current request
   std::uint64_t queued_banks_ = 0;    // bit b: bank_queue_[b] is not empty
-  // Entries before the heads are done; the vectors are compacted now and then (pop_front).
-  std::vector<Return> returns_;       // reads and writes; completion cycles kept sorted
-  std::size_t returns_head_ = 0, arrivals_head_ = 0;
+  // Entries before the head are taken; the vector is compacted now and then (pop_front).
+  std::size_t arrivals_head_ = 0;
   std::uint32_t held_ = 0;
   std::uint32_t prio_ = 0;            // round-robin start for command selection
   Cycle cmd_ok_ = 0;
@@ -152,11 +146,11 @@ class DramChannel {
   // has made out of date.
   Cycle next_command_ = kNever;
   std::uint64_t stale_banks_ = 0;
-  // What tick() tests: the head return's completion cycle, the head arrival's visible cycle
-  // (both kNever when none) and max(min(next_command_, refresh_due_), cmd_ok_), the first
-  // cycle in which issue() has work (plan_commands(); cmd_ok_ and refresh_due_ change only
-  // with a command or a refresh, which mark banks stale).
-  Cycle next_return_ = kNever, next_arrival_ = kNever, next_issue_ = kNever;
+  // What tick() tests: the head arrival's visible cycle (kNever when none) and
+  // max(min(next_command_, refresh_due_), cmd_ok_), the first cycle in which issue() has work
+  // (plan_commands(); cmd_ok_ and refresh_due_ change only with a command or a refresh,
+  // which mark banks stale).
+  Cycle next_arrival_ = kNever, next_issue_ = kNever;
   Cycle next_ = kNever;
   std::vector<CommandRecord>* log_ = nullptr;
 };
@@ -170,16 +164,16 @@ inline void DramChannel::refresh_next_command() {
   stale_banks_ = 0;
 }
 
-// A tick does a part's work exactly when that part's cycle has come: the head return's
-// completion, the head arrival's visible cycle, the first cycle issue() has a command or a
-// refresh step (next_issue_). Each is kept current by the code that changes its inputs.
+// A tick does a part's work exactly when that part's cycle has come: the head arrival's
+// visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
+// is kept current by the code that changes its inputs. A completion needs no tick of its
+// own: it is handed over at the last column command (column()).
 inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
-  if (next_return_ <= c) deliver_returns(c, done);
   if (next_arrival_ <= c) accept_arrivals(c);
   refresh_next_command();
-  const bool freed = next_issue_ <= c && issue(c);
+  const bool freed = next_issue_ <= c && issue(c, done);
   refresh_next_command();
-  next_ = std::max(c + 1, std::min({next_return_, next_arrival_, next_issue_}));
+  next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
   return freed;
 }
 
