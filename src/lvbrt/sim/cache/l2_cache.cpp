@@ -94,7 +94,6 @@ inline bool L2Cache::lookup(std::size_t l1, std::uint64_t line, Cycle now) {
 }
 
 void L2Cache::tick(Cycle now) {
-  now_ = now;
   // Step 1: at most one returning line per cycle: install, answer every merged L1, free.
   if (returns_.ready(now)) {
     const int e = static_cast<int>(returns_.pop());

@@ -68,7 +68,6 @@ class L2Cache final : public Component, public MemoryClient {
   // one (kNoLine otherwise): its next lookup skips the tags and the MSHR index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
   std::uint64_t refused_line_ = kNoLine;
-  Cycle now_ = 0;
 };
 
 }  // namespace lvbrt::sim
