@@ -65,7 +65,8 @@ class Dram final : public Component, public MemoryPort {
   // retry into an acceptance (a client retries only when told, and a refused retry changes
   // nothing), so only that channel's frees tell it; the notified clients wake at the same
   // cycles as when every free told every waiting client, and only the retries that were
-  // bound to be refused are gone.
+  // bound to be refused are gone. This holds when the DRAM ticks after its clients in a time
+  // step (MemorySystem's order; memory_system.cpp says why).
   std::vector<std::uint64_t> refused_;
   std::vector<std::uint64_t> to_notify_;  // the clients to tell in this tick (client_words_ words)
   std::size_t client_words_ = 0;

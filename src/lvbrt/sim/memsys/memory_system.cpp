@@ -24,6 +24,10 @@ MemorySystem::MemorySystem(const MemoryConfig& config)
   }
   for (auto& l1 : l1s_) engine_.add(*l1);
   for (auto& l2 : l2s_) engine_.add(*l2);
+  // The DRAM ticks after its clients in a time step: only then is telling a refused L2 of
+  // room only when its own channel frees a slot (Dram's refused_) the per-cycle result. A
+  // client ticking after the DRAM could retry in the very step its channel frees, after a
+  // notice from another channel, one cycle before the notice it now gets.
   engine_.add(*dram_);
 }
 
