@@ -57,14 +57,10 @@ class MshrFile {
   /// Parks the waiters first, first + 1, ..., first + n - 1. Precondition: n <= room(e).
   void add_consecutive_waiters(int e, std::uint32_t first, std::uint32_t n) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
-    assert(n <= per_ - (en.head + en.count));
+    assert(n <= room(e));
     std::uint32_t* out = &waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count];
     for (std::uint32_t i = 0; i < n; ++i) out[i] = first + i;
     en.count += n;
-  }
-  bool entry_full(int e) const {
-    const Entry& en = entries_[static_cast<std::size_t>(e)];
-    return en.head + en.count >= per_;
   }
   std::uint32_t waiting(int e) const { return entries_[static_cast<std::size_t>(e)].count; }
   /// Removes and returns the oldest waiter. Precondition: waiting(e) > 0.

@@ -104,7 +104,6 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
   if (channels_[ch].can_accept()) return true;
   if (client < clients_.size()) {
     refused_[ch * client_words_ + client / 64] |= std::uint64_t{1} << (client % 64);
-    any_refused_ = true;
   }
   return false;
 }
@@ -138,12 +137,11 @@ void Dram::tick(Cycle now) {
       const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
       if (channels_[i].tick(now, done_)) {
         freed = true;
-        if (any_refused_)
-          for (std::size_t w = 0; w < client_words_; ++w) {
-            std::uint64_t& waiting = refused_[i * client_words_ + w];
-            to_notify_[w] |= waiting;
-            waiting = 0;
-          }
+        for (std::size_t w = 0; w < client_words_; ++w) {
+          std::uint64_t& waiting = refused_[i * client_words_ + w];
+          to_notify_[w] |= waiting;
+          waiting = 0;
+        }
       }
       channel_next_[i] = channels_[i].next_active();
     }
@@ -173,7 +171,6 @@ void Dram::tick(Cycle now) {
     for (std::size_t w = 0; w < client_words_; ++w)
       for (std::uint64_t m = std::exchange(to_notify_[w], 0); m != 0; m &= m - 1)
         clients_[w * 64 + static_cast<std::size_t>(std::countr_zero(m))]->on_space(clock().ps(now));
-    any_refused_ = std::any_of(refused_.begin(), refused_.end(), [](std::uint64_t m) { return m != 0; });
   }
 }
 

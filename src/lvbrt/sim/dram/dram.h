@@ -70,7 +70,6 @@ class Dram final : public Component, public MemoryPort {
   std::vector<std::uint64_t> refused_;
   std::vector<std::uint64_t> to_notify_;  // the clients to tell in this tick (client_words_ words)
   std::size_t client_words_ = 0;
-  bool any_refused_ = false;              // some bit of refused_ may be set
   std::vector<DramCompletion> done_;  // this tick's announcements, in channel order
   Cycle next_ = kNever;
 };
