@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <ostream>
 
@@ -37,15 +38,18 @@ class FakeLower final : public Component {
 
 // Stands in for a unit: issues scripted (cycle, addr) lookups, waits for retry notices after
 // a Stall, and records every answer.
+// With `ticks_l1` it is the L1's owner (L1Cache::set_owner) and ticks it through catch_up.
 class Owner final : public Component {
  public:
-  Owner(L1Cache& l1, std::vector<std::pair<Cycle, std::uint64_t>> script)
-      : Component("owner", l1.clock()), l1_(l1), script_(std::move(script)) {
+  Owner(L1Cache& l1, std::vector<std::pair<Cycle, std::uint64_t>> script, bool ticks_l1 = false)
+      : Component("owner", l1.clock()), l1_(l1), script_(std::move(script)), ticks_l1_(ticks_l1) {
     l1.responses().set_consumer(this);
     l1.retries().set_consumer(this);
+    if (ticks_l1) l1.set_owner(*this, 0);
   }
   void tick(Cycle now) override {
     now_ = now;
+    if (ticks_l1_) l1_.catch_up(now);
     while (l1_.retries().ready(now)) l1_.retries().pop(), blocked_ = false, ++retries;
     auto& q = l1_.responses();
     if (q.ready(now)) {
@@ -66,7 +70,7 @@ class Owner final : public Component {
   Cycle next_active() const override {
     Cycle n = std::min(l1_.responses().next_ready(), l1_.retries().next_ready());
     if (!blocked_ && next_ < script_.size()) n = std::min(n, std::max(script_[next_].first, now_ + 1));
-    return n;
+    return ticks_l1_ ? std::min(n, l1_.owner_visit()) : n;
   }
   bool busy() const override { return answers.size() < script_.size(); }
   void dump(std::ostream& os) const override { os << answers.size() << " answered"; }
@@ -81,6 +85,7 @@ class Owner final : public Component {
   std::size_t next_ = 0;
   bool blocked_ = false;
   Cycle now_ = 0;
+  bool ticks_l1_;
 };
 
 struct Rig {
@@ -193,6 +198,53 @@ TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
     EXPECT_EQ(single.responses().pop(), t);
     EXPECT_EQ(joined.responses().pop(), t);
   }
+}
+
+// An L1 ticked late by its owner (catch_up before each use, a visit at owner_visit()) must
+// give what the engine's ticks give when the L1 ticks before its owner in each cycle: the
+// same answers in the same cycles, the same requests below, the same counters. The script
+// mixes hits, misses, merges, full rows (Stall, retry) and evictions of a tiny cache.
+TEST(Rab, OwnerTickedL1EqualsEngineTickedL1) {
+  std::vector<std::pair<Cycle, std::uint64_t>> script;
+  std::uint64_t x = 12345;
+  for (std::uint32_t i = 0; i < 400; ++i) {
+    x = x * 6364136223846793005ull + 1442695040888963407ull;
+    script.push_back({i / 2 + (x >> 60), 64 * ((x >> 33) % 24) + 8 * ((x >> 20) % 8)});
+  }
+  std::sort(script.begin(), script.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  L1Config cfg = small_l1(3, 2);
+  cfg.geometry = {256, 2, 64, 0, 1};  // two sets of two ways: lines are evicted often
+  struct Run {
+    StatsRegistry stats;
+    L1Cache l1;
+    FakeLower lower;
+    Owner owner;
+    Engine engine;
+    Run(const L1Config& c, const std::vector<std::pair<Cycle, std::uint64_t>>& s, bool owner_ticks)
+        : l1("l1", ClockDomain(1000), c, CacheCounters::registered(stats, "l1.t")), lower(l1, 17), owner(l1, s, owner_ticks) {
+      if (owner_ticks) {
+        engine.add(owner);
+        engine.add_passive(l1);
+      } else {
+        engine.add(l1);
+        engine.add(owner);
+      }
+      engine.add(lower);
+      engine.run_until_idle();
+    }
+  };
+  const Run by_engine(cfg, script, false), by_owner(cfg, script, true);
+  ASSERT_EQ(by_engine.owner.answers.size(), script.size());
+  EXPECT_GT(by_engine.stats.value("l1.t.stalls"), 0u);
+  EXPECT_GT(by_engine.stats.value("l1.t.merged_misses"), 0u);
+  EXPECT_GT(by_engine.stats.value("l1.t.hits"), 0u);
+  EXPECT_EQ(by_owner.owner.answer_cycle, by_engine.owner.answer_cycle);
+  EXPECT_EQ(by_owner.owner.answers, by_engine.owner.answers);
+  EXPECT_EQ(by_owner.owner.results, by_engine.owner.results);
+  EXPECT_EQ(by_owner.owner.retries, by_engine.owner.retries);
+  EXPECT_EQ(by_owner.lower.requests, by_engine.lower.requests);
+  EXPECT_EQ(by_owner.stats.to_json(), by_engine.stats.to_json());
+  EXPECT_EQ(by_owner.l1.rows_in_use(), 0u);
 }
 
 TEST(L2Mshr, TwoL1sMissingOneLineShareOneDramRead) {

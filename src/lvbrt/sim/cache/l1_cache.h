@@ -8,6 +8,13 @@
 // A row's replay is scheduled as a whole when it starts: its tokens go onto the response
 // queue at once, ready one cycle apart, so the L1 is ticked only when a line arrives and
 // when a row's last replay frees it, not once per replayed requester.
+//
+// Either the engine ticks the cache (a component like any other) or its owner does
+// (set_owner): then the owner brings it up to date with catch_up() before it uses it, and the
+// cache asks the owner for a visit when a fill arrives. Only the owner ever looks at an L1's
+// state, and everything a tick produces for it is ready a cycle later, so running the ticks
+// late, in the owner's next visit, gives the per-cycle result (catch_up() has the argument)
+// and spares the engine one component per unit.
 
 #include <algorithm>
 #include <cstdint>
@@ -87,10 +94,41 @@ class L1Cache final : public Component {
     return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
   }
 
+  /// Makes `owner` (the unit using this cache) responsible for ticking it: a fill pushed
+  /// with ready cycle f then calls owner.on_input(port, f + 1) (and wakes the owner then),
+  /// the first cycle at which the fill's tick can produce anything for the owner. The cache
+  /// must not be added to the engine as well (Engine::add_passive lists it).
+  void set_owner(Component& owner, std::uint32_t port) {
+    owner_ = &owner, owner_port_ = port;
+    fills_.set_consumer(this, 0);
+  }
+  /// Runs, in order, every tick the engine would have given this cache up to and including
+  /// cycle `now` (the owner calls it first in each of its visits). Exact because nothing but
+  /// the owner reads the state a tick changes (tags, rows, response and retry queues; the
+  /// L2 only pushes fills, whose queue holds at most one per row in use, and pops requests,
+  /// which only the owner's lookups push), and what a tick in cycle c queues for the owner is
+  /// ready at c + 1 at the earliest: an owner that catches up before every lookup and visits
+  /// no later than owner_visit() sees what it would have seen. The order of the ticks and
+  /// their cycles are the engine's: the next one is at next_active(), and never twice in one
+  /// cycle. A tick moved past a lookup of the owner's cannot happen: the lookup's visit
+  /// catches up first, and a lookup never moves a tick earlier (it can only move the
+  /// replaying row's end later, which the engine's earlier tick at the old end saw as a
+  /// tick without work).
+  void catch_up(Cycle now) {
+    for (Cycle c = next_tick(); c <= now; c = next_tick()) tick(c);
+  }
+  /// The owner's latest next visit: the cycle after this cache's next tick (kNever if none).
+  Cycle owner_visit() const {
+    const Cycle c = next_tick();
+    return c == kNever ? kNever : c + 1;
+  }
+
   void tick(Cycle now) override;
   Cycle next_active() const override;
   bool busy() const override;
   void dump(std::ostream& os) const override;
+  /// The fill queue's notice (owner-ticked caches only): forwarded to the owner.
+  void on_input(std::uint32_t port, Cycle ready) override;
 
   const L1Config& config() const { return config_; }
   std::size_t rows_in_use() const { return rab_.in_use(); }
@@ -102,6 +140,7 @@ class L1Cache final : public Component {
   AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
   void notify_retry(Cycle now);
   void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
+  Cycle next_tick() const { return std::max(next_active(), after_last_tick_); }  // as the engine would give it
 
   L1Config config_;
   CacheCounters c_;
@@ -117,6 +156,9 @@ class L1Cache final : public Component {
   bool stalled_ = false;
   Cycle stall_since_ = 0;
   Cycle fill_lead_ = 0;
+  Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
+  Component* owner_ = nullptr;  // set_owner's, or null when the engine ticks this cache
+  std::uint32_t owner_port_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};

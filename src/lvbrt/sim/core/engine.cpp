@@ -19,7 +19,8 @@ void Engine::add(Component& c) {
 }
 
 bool Engine::any_busy() const {
-  return std::any_of(components_.begin(), components_.end(), [](const Component* c) { return c->busy(); });
+  const auto busy = [](const Component* c) { return c->busy(); };
+  return std::any_of(components_.begin(), components_.end(), busy) || std::any_of(passive_.begin(), passive_.end(), busy);
 }
 
 void Engine::run_until_idle() {
@@ -126,14 +127,15 @@ bool Engine::no_skip_step() {
 std::string Engine::dump() const {
   std::ostringstream os;
   os << "engine: t = " << now_ << " ps, " << steps_ << " steps, " << ticks_ << " ticks\n";
-  for (std::size_t i = 0; i < components_.size(); ++i) {
-    const Component& c = *components_[i];
+  const auto line = [&os](const std::string& label, const Component& c) {
     const Cycle na = c.next_active();
-    os << "[" << i << "] " << c.name() << ": next_active " << (na == kNever ? std::string("never") : std::to_string(na))
+    os << label << c.name() << ": next_active " << (na == kNever ? std::string("never") : std::to_string(na))
        << (c.busy() ? ", busy" : ", idle") << "\n  ";
     c.dump(os);
     os << '\n';
-  }
+  };
+  for (std::size_t i = 0; i < components_.size(); ++i) line("[" + std::to_string(i) + "] ", *components_[i]);
+  for (const Component* c : passive_) line("[ticked by its owner] ", *c);
   return os.str();
 }
 

@@ -27,6 +27,10 @@ class Engine {
 
   /// Appends a component; the order of add() calls is the tick order within a time step.
   void add(Component& c);
+  /// Registers a component that another one ticks (an L1 ticked by its unit, L1Cache::
+  /// set_owner): it is never ticked or woken by the engine, but dump() lists it and
+  /// any_busy() asks it, so the watchdog and the end-of-run checks see its state.
+  void add_passive(const Component& c) { passive_.push_back(&c); }
 
   /// Runs until done() returns true (checked before every step). Throws SimulationError on
   /// deadlock (busy with nothing scheduled) or when the watchdog expires.
@@ -43,7 +47,7 @@ class Engine {
   const EngineOptions& options() const { return options_; }
   bool any_busy() const;
 
-  /// Every component's name, next active cycle, busy flag and own dump.
+  /// Every component's name, next active cycle, busy flag and own dump (passive ones last).
   std::string dump() const;
 
   /// Used by Component::wake: work for component `slot` at absolute time t, which is cycle c
@@ -68,6 +72,7 @@ class Engine {
 
   EngineOptions options_;
   std::vector<Component*> components_;
+  std::vector<const Component*> passive_;
   std::vector<Ps> next_;        // due time per component (skip mode)
   std::vector<Cycle> next_cycle_;  // the same as a cycle of the component's clock (saves a division per tick)
   std::vector<Ps> period_;      // clock period per component

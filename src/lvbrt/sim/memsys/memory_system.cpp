@@ -22,7 +22,9 @@ MemorySystem::MemorySystem(const MemoryConfig& config)
       l2s_.back()->attach(*l1s_.back());
     }
   }
-  for (auto& l1 : l1s_) engine_.add(*l1);
+  // The units tick their own L1s (L1Cache::set_owner; the trace front end does): the engine
+  // then has a handful of components instead of one more per unit.
+  for (auto& l1 : l1s_) engine_.add_passive(*l1);
   for (auto& l2 : l2s_) engine_.add(*l2);
   // The DRAM ticks after its clients in a time step: only then is telling a refused L2 of
   // room only when its own channel frees a slot (Dram's refused_) the per-cycle result. A

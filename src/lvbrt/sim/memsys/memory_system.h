@@ -18,7 +18,9 @@ namespace lvbrt::sim {
 
 class MemorySystem {
  public:
-  /// Builds and registers everything; the engine ticks L1s, then L2s, then the DRAM.
+  /// Builds and registers everything; the engine ticks the L2s, then the DRAM, then what
+  /// is added after (the units). The L1s are the units': a unit model must make itself
+  /// their owner (L1Cache::set_owner) and catch them up before it uses them.
   explicit MemorySystem(const MemoryConfig& config);
   ~MemorySystem();
 

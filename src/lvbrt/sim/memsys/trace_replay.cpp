@@ -38,6 +38,7 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
   const std::size_t units = system.units();
   for (std::size_t u = 0; u < units; ++u) {
     l1_[u] = &system.l1(u);
+    l1_[u]->set_owner(*this, static_cast<std::uint32_t>(u));
     responses_[u] = &l1_[u]->responses();
     responses_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
     retries_[u] = &l1_[u]->retries();
@@ -109,6 +110,12 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 }
 
 void TraceReplay::visit(std::size_t r, Cycle now) {
+  // The requester's L1 first: its ticks in a cycle come before its owner's work. Under
+  // --no-skip it is ticked every cycle, as the engine ticks every component.
+  if (skip_idle())
+    l1_[r]->catch_up(now);
+  else
+    l1_[r]->tick(now);
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
@@ -249,8 +256,8 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
 
 void TraceReplay::visit_and_reschedule(std::size_t r, Cycle now) {
   visit(r, now);
-  due_.set_due(r, std::max(busy_until_[r],
-                           std::min({responses_[r]->next_ready(), retries_[r]->next_ready(), issue_cycle(r, now)})));
+  due_.set_due(r, std::max(busy_until_[r], std::min({responses_[r]->next_ready(), retries_[r]->next_ready(),
+                                                     issue_cycle(r, now), l1_[r]->owner_visit()})));
 }
 
 void TraceReplay::tick(Cycle now) {
@@ -275,8 +282,13 @@ void TraceReplay::tick(Cycle now) {
   }
   Cycle next = next_due_ = due_.advance();
   due_current_ = true;
-  // done() waits for the cycle of the last answer taken ahead; the engine must step there.
-  if (answered_ == trace_.size() && last_taken_ > now) next = std::min(next, last_taken_);
+  if (answered_ == trace_.size()) {
+    // done() waits for the cycle of the last answer taken ahead; the engine must step there.
+    if (last_taken_ > now)
+      next = std::min(next, last_taken_);
+    else  // the run ends in this cycle: every L1 as the engine would have left it
+      for (L1Cache* l1 : l1_) l1->catch_up(now);
+  }
   next_ = next;
 }
 
