@@ -149,11 +149,6 @@ void L1Cache::tick(Cycle now) {
   }
 }
 
-Cycle L1Cache::next_active() const {
-  const Cycle fill = fills_.next_ready();
-  return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
-}
-
 bool L1Cache::busy() const {
   return rab_.in_use() != 0 || !requests_.empty() || !fills_.empty() || !responses_.empty() || !retries_.empty();
 }

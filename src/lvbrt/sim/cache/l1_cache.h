@@ -124,7 +124,10 @@ class L1Cache final : public Component {
   }
 
   void tick(Cycle now) override;
-  Cycle next_active() const override;
+  Cycle next_active() const override {  // inline: catch_up() and owner_visit() ask it in every owner visit
+    const Cycle fill = fills_.next_ready();
+    return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
+  }
   bool busy() const override;
   void dump(std::ostream& os) const override;
   /// The fill queue's notice (owner-ticked caches only): forwarded to the owner.

@@ -37,12 +37,13 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
       latency_(system.stats().histogram("requests.latency", "core cycles from issue to answer")) {
   const std::size_t units = system.units();
   for (std::size_t u = 0; u < units; ++u) {
+    // This front end ticks the L1s, so every answer and retry notice an L1 queues is queued
+    // during the owner's visit of that requester, which reschedules it from the queues'
+    // heads afterwards: those queues need no consumer. Only fills come from outside (the L2).
     l1_[u] = &system.l1(u);
     l1_[u]->set_owner(*this, static_cast<std::uint32_t>(u));
     responses_[u] = &l1_[u]->responses();
-    responses_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
     retries_[u] = &l1_[u]->retries();
-    retries_[u]->set_consumer(this, static_cast<std::uint32_t>(u));
     hit_latency_[u] = l1_[u]->config().geometry.hit_latency;
   }
   // Group the entries by requester (a counting sort that keeps file order in each group).

@@ -33,7 +33,7 @@ struct ReplayOptions {
 /// Layout, for speed (docs/sim.md "Performance"): the trace is copied once into per-requester
 /// runs in issue order, so each requester reads its entries sequentially; the per-requester
 /// state lives in parallel arrays; each requester keeps the earliest cycle it can have work
-/// (its key in `due_`), lowered by its L1's response queue through on_input, so a tick visits
+/// (its key in `due_`), lowered when the L2 sends its L1 a fill (on_input), so a tick visits
 /// only the requesters that are due (under `--no-skip`, all of them) and finds them, and the
 /// next due cycle, without a pass over all requesters. An in-flight request's token is its
 /// entry's position in the grouped trace, whose cycle field then holds the issue cycle for
