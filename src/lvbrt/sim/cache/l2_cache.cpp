@@ -24,7 +24,7 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
 }
 
 void L2Cache::attach(L1Cache& l1) {
-  l1.requests().set_consumer(this, static_cast<std::uint32_t>(l1s_.size()));
+  l1.requests().set_consumer(&request_listener_, static_cast<std::uint32_t>(l1s_.size()));
   // Fills are pushed only in tick(), each ready response_delay_ cycles later.
   l1.set_fill_lead(response_delay_);
   l1s_.push_back(&l1);
@@ -34,12 +34,15 @@ void L2Cache::attach(L1Cache& l1) {
 
 // Queue entries are in ready order, so a push changes the head only when the queue was
 // empty (its head ready cycle kNever); the pushed entry is the head then (on_input comes
-// after the entry is stored).
-void L2Cache::on_input(std::uint32_t l1, Cycle ready) {
+// after the entry is stored). A blocked L2 is not woken: while blocked a tick makes no
+// lookup, so a tick for a request alone would change nothing, and the tick that unblocks
+// (a return) asks next_active() again, which reads request_ready_.
+void L2Cache::on_request(std::uint32_t l1, Cycle ready) {
   if (ready < request_ready_[l1]) {
     request_ready_[l1] = ready;
     request_line_[l1] = l1s_[l1]->requests().front();
   }
+  if (!blocked_) wake(ready);
 }
 
 // Called when the memory knows t, possibly well before it (MemoryPort::on_complete). The
