@@ -19,8 +19,10 @@ class MshrFile {
   MshrFile(std::uint32_t entries, std::uint32_t waiters_per_entry)
       : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry, 0) {
     for (std::uint32_t i = entries; i-- > 0;) free_.push_back(static_cast<int>(i));
-    while ((std::size_t{1} << index_bits_) < 2 * std::size_t{entries}) ++index_bits_;
-    buckets_.assign(std::size_t{1} << index_bits_, -1);
+    std::uint32_t index_bits = 1;
+    while ((std::size_t{1} << index_bits) < 2 * std::size_t{entries}) ++index_bits;
+    hash_shift_ = 64 - index_bits;
+    buckets_.assign(std::size_t{1} << index_bits, -1);
   }
 
   /// Entry holding `line`, or -1.
@@ -100,7 +102,7 @@ class MshrFile {
 
   // Multiplicative hashing: strided lines (a power-of-two stride) spread over the buckets.
   std::size_t bucket(std::uint64_t line) const {
-    return static_cast<std::size_t>((line * 0x9e3779b97f4a7c15ull) >> (64 - index_bits_));
+    return static_cast<std::size_t>((line * 0x9e3779b97f4a7c15ull) >> hash_shift_);
   }
 
   struct Entry {
@@ -112,7 +114,7 @@ class MshrFile {
   std::vector<Entry> entries_;
   std::vector<std::uint32_t> waiters_;
   std::vector<int> free_;
-  std::uint32_t index_bits_ = 1;
+  std::uint32_t hash_shift_;  // 64 - log2(bucket count): the hash's top bits pick the bucket
   std::vector<int> buckets_;  // first entry per bucket, -1 when empty
 };
 
