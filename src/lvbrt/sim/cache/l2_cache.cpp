@@ -19,9 +19,7 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
       tags_(config.geometry.sets(), config.geometry.ways),
       mshr_(config.mshrs, config.mshr_merge),
       to_memory_(config.mshrs, std::max<Cycle>(1, config.geometry.hit_latency)),
-      returns_(config.mshrs, 1) {
-  returns_.set_consumer(this);
-}
+      returns_(config.mshrs, 1) {}
 
 void L2Cache::attach(L1Cache& l1) {
   l1.requests().set_consumer(&request_listener_, static_cast<std::uint32_t>(l1s_.size()));
@@ -50,8 +48,14 @@ void L2Cache::on_request(std::uint32_t l1, Cycle ready) {
 // order a call at t would give; the entry's ready cycle does not depend on when it is
 // pushed, and until then it waits behind the earlier ones and is counted by busy() (its MSHR
 // and the queue), so the pops, and what the L2 does in every cycle, are those of a call at t.
+//
+// returns_ has no consumer: only a push to an empty queue wakes the L2. Behind a head the
+// L2 is already due by the cycle that head can be popped (next_active() after every tick
+// reads it, and its own push woke the L2), and the entries behind it are popped later.
 void L2Cache::on_complete(std::uint64_t id, Ps t) {
-  returns_.push_ready(clock().cycle_after(t), static_cast<std::uint32_t>(id));
+  const Cycle ready = clock().cycle_after(t);
+  if (returns_.empty()) wake(ready);
+  returns_.push_ready(ready, static_cast<std::uint32_t>(id));
 }
 
 void L2Cache::on_space(Ps t) {

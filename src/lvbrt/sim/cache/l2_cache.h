@@ -76,7 +76,7 @@ class L2Cache final : public Component, public MemoryClient {
   std::vector<Cycle> request_ready_;
   std::vector<std::uint64_t> request_line_;
   TimedQueue<std::uint32_t> to_memory_;  // MSHR entries whose read leaves after the lookup
-  TimedQueue<std::uint32_t> returns_;    // MSHR entries whose line came back
+  TimedQueue<std::uint32_t> returns_;    // MSHR entries whose line came back (on_complete wakes)
   std::size_t rr_ = 0;                   // first L1 to consider next cycle
   bool blocked_ = false;                 // MSHRs full: no lookups until one frees
   Cycle blocked_since_ = 0;
