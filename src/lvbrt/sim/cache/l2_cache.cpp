@@ -32,15 +32,17 @@ void L2Cache::attach(L1Cache& l1) {
 
 // Queue entries are in ready order, so a push changes the head only when the queue was
 // empty (its head ready cycle kNever); the pushed entry is the head then (on_input comes
-// after the entry is stored). A blocked L2 is not woken: while blocked a tick makes no
-// lookup, so a tick for a request alone would change nothing, and the tick that unblocks
-// (a return) asks next_active() again, which reads request_ready_.
+// after the entry is stored). Only a new head wakes the L2, and only when it is not blocked:
+// behind a head the L2 is already due by that head's cycle (next_active() after every
+// unblocked tick reads request_ready_); while blocked a tick makes no lookup, so a tick for
+// a request alone would change nothing, and the tick that unblocks (a return) asks
+// next_active() again.
 void L2Cache::on_request(std::uint32_t l1, Cycle ready) {
   if (ready < request_ready_[l1]) {
     request_ready_[l1] = ready;
     request_line_[l1] = l1s_[l1]->requests().front();
+    if (!blocked_) wake(ready);
   }
-  if (!blocked_) wake(ready);
 }
 
 // Called when the memory knows t, possibly well before it (MemoryPort::on_complete). The
