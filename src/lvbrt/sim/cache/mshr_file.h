@@ -17,8 +17,8 @@ namespace lvbrt::sim {
 class MshrFile {
  public:
   MshrFile(std::uint32_t entries, std::uint32_t waiters_per_entry)
-      : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry, 0) {
-    for (std::uint32_t i = entries; i-- > 0;) free_.push_back(static_cast<int>(i));
+      : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry, 0), free_(entries) {
+    for (std::uint32_t i = entries; i-- > 0;) free_[free_count_++] = static_cast<int>(i);
     std::uint32_t index_bits = 1;
     while ((std::size_t{1} << index_bits) < 2 * std::size_t{entries}) ++index_bits;
     hash_shift_ = 64 - index_bits;
@@ -33,9 +33,8 @@ class MshrFile {
   }
   /// A fresh entry for `line`, or -1 when all are in use.
   int allocate(std::uint64_t line) {
-    if (free_.empty()) return -1;
-    const int e = free_.back();
-    free_.pop_back();
+    if (free_count_ == 0) return -1;
+    const int e = free_[--free_count_];
     assert(line != kFree && find(line) < 0);
     int& head = buckets_[bucket(line)];
     entries_[static_cast<std::size_t>(e)] = {line, 0, 0, head};
@@ -89,11 +88,11 @@ class MshrFile {
     while (*link != e) link = &entries_[static_cast<std::size_t>(*link)].next;
     *link = en.next;
     en.line = kFree;
-    free_.push_back(e);
+    free_[free_count_++] = e;
   }
 
-  bool full() const { return free_.empty(); }
-  std::size_t in_use() const { return entries_.size() - free_.size(); }
+  bool full() const { return free_count_ == 0; }
+  std::size_t in_use() const { return entries_.size() - free_count_; }
   std::size_t entries() const { return entries_.size(); }
   std::uint32_t waiters_per_entry() const { return per_; }
 
@@ -113,7 +112,10 @@ class MshrFile {
   std::uint32_t per_;
   std::vector<Entry> entries_;
   std::vector<std::uint32_t> waiters_;
+  // The free entries as a stack, free_[0 .. free_count_), sized once: push and pop without
+  // push_back's capacity check.
   std::vector<int> free_;
+  std::uint32_t free_count_ = 0;
   std::uint32_t hash_shift_;  // 64 - log2(bucket count): the hash's top bits pick the bucket
   std::vector<int> buckets_;  // first entry per bucket, -1 when empty
 };
