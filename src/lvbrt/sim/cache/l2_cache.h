@@ -46,9 +46,9 @@ class L2Cache final : public Component, public MemoryClient {
   bool lookup(std::size_t l1, std::uint64_t line, Cycle now);  // false: refused (MSHRs full)
   void on_request(std::uint32_t l1, Cycle ready);  // a push to L1 l1's request queue
 
-  // The consumer of the L1 request queues in the L2's place. It belongs to no engine, so the
-  // queues' wakes go nowhere; it hands each push to on_request, which wakes the L2 only
-  // while it is not blocked.
+  // The consumer of the L1 request queues in the L2's place. It belongs to no engine (like an
+  // owner-ticked L1), so the queues' wakes go nowhere; it hands each push to on_request,
+  // which wakes the L2 only for a new queue head and only while the L2 is not blocked.
   class RequestListener final : public Component {
    public:
     explicit RequestListener(L2Cache& l2) : Component(l2.name() + ".requests", l2.clock()), l2_(l2) {}
