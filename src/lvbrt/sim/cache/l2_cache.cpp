@@ -107,7 +107,9 @@ void L2Cache::tick(Cycle now) {
   if (returns_.ready(now)) {
     const int e = static_cast<int>(returns_.pop());
     const std::uint64_t line = mshr_.line(e);
-    tags_.fill(line);
+    // Absent from the tags: lookup() allocates an MSHR only for a line they miss, and only
+    // this return installs it.
+    tags_.install_absent(line);
     ++*c_.fills;
     while (mshr_.waiting(e)) l1s_[mshr_.pop_waiter(e)]->fills().push_ready(now + response_delay_, line);
     mshr_.release(e);

@@ -2,6 +2,7 @@
 // Set-associative tag store with true LRU replacement (tni-simulator.md §3). Lines are
 // identified by their line number (byte address / line size); set = line mod sets.
 
+#include <cassert>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -43,6 +44,17 @@ class TagArray {
     *victim = {line, ++clock_};
     if (old == kInvalid) return std::nullopt;
     return old;
+  }
+
+  /// fill() for a line known to be absent (a cache filling the line it missed, which nothing
+  /// else installs meanwhile): the same victim and state, without looking for the line.
+  void install_absent(std::uint64_t line) {
+    assert(!contains(line));
+    Way* const set = set_of(line);
+    Way* victim = set;
+    for (Way* w = set + 1; w != set + ways_; ++w)
+      if (w->stamp < victim->stamp) victim = w;
+    *victim = {line, ++clock_};
   }
 
   std::uint32_t sets() const { return sets_; }
