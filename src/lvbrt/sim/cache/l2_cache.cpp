@@ -19,12 +19,10 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
       tags_(config.geometry.sets(), config.geometry.ways),
       mshr_(config.mshrs, config.mshr_merge),
       to_memory_(config.mshrs, std::max<Cycle>(1, config.geometry.hit_latency)),
-      returns_(config.mshrs, 1) {
-  returns_.set_consumer(this);
-}
+      returns_(config.mshrs, 1) {}
 
 void L2Cache::attach(L1Cache& l1) {
-  l1.requests().set_consumer(this, static_cast<std::uint32_t>(l1s_.size()));
+  l1.requests().set_consumer(&request_listener_, static_cast<std::uint32_t>(l1s_.size()));
   // Fills are pushed only in tick(), each ready response_delay_ cycles later.
   l1.set_fill_lead(response_delay_);
   l1s_.push_back(&l1);
@@ -34,11 +32,16 @@ void L2Cache::attach(L1Cache& l1) {
 
 // Queue entries are in ready order, so a push changes the head only when the queue was
 // empty (its head ready cycle kNever); the pushed entry is the head then (on_input comes
-// after the entry is stored).
-void L2Cache::on_input(std::uint32_t l1, Cycle ready) {
+// after the entry is stored). Only a new head wakes the L2, and only when it is not blocked:
+// behind a head the L2 is already due by that head's cycle (next_active() after every
+// unblocked tick reads request_ready_); while blocked a tick makes no lookup, so a tick for
+// a request alone would change nothing, and the tick that unblocks (a return) asks
+// next_active() again.
+void L2Cache::on_request(std::uint32_t l1, Cycle ready) {
   if (ready < request_ready_[l1]) {
     request_ready_[l1] = ready;
     request_line_[l1] = l1s_[l1]->requests().front();
+    if (!blocked_) wake(ready);
   }
 }
 
@@ -47,8 +50,14 @@ void L2Cache::on_input(std::uint32_t l1, Cycle ready) {
 // order a call at t would give; the entry's ready cycle does not depend on when it is
 // pushed, and until then it waits behind the earlier ones and is counted by busy() (its MSHR
 // and the queue), so the pops, and what the L2 does in every cycle, are those of a call at t.
+//
+// returns_ has no consumer: only a push to an empty queue wakes the L2. Behind a head the
+// L2 is already due by the cycle that head can be popped (next_active() after every tick
+// reads it, and its own push woke the L2), and the entries behind it are popped later.
 void L2Cache::on_complete(std::uint64_t id, Ps t) {
-  returns_.push_ready(clock().cycle_after(t), static_cast<std::uint32_t>(id));
+  const Cycle ready = clock().cycle_after(t);
+  if (returns_.empty()) wake(ready);
+  returns_.push_ready(ready, static_cast<std::uint32_t>(id));
 }
 
 void L2Cache::on_space(Ps t) {
@@ -98,7 +107,9 @@ void L2Cache::tick(Cycle now) {
   if (returns_.ready(now)) {
     const int e = static_cast<int>(returns_.pop());
     const std::uint64_t line = mshr_.line(e);
-    tags_.fill(line);
+    // Absent from the tags: lookup() allocates an MSHR only for a line they miss, and only
+    // this return installs it.
+    tags_.install_absent(line);
     ++*c_.fills;
     while (mshr_.waiting(e)) l1s_[mshr_.pop_waiter(e)]->fills().push_ready(now + response_delay_, line);
     mshr_.release(e);
