@@ -130,7 +130,8 @@ class L1Cache final : public Component {
   }
   bool busy() const override;
   void dump(std::ostream& os) const override;
-  /// The fill queue's notice (owner-ticked caches only): forwarded to the owner.
+  /// The fill queue's notice (owner-ticked caches only; the queue names this cache with a
+  /// port, so nothing wakes it): forwarded to the owner.
   void on_input(std::uint32_t port, Cycle ready) override;
 
   const L1Config& config() const { return config_; }

@@ -22,7 +22,7 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
       returns_(config.mshrs, 1) {}
 
 void L2Cache::attach(L1Cache& l1) {
-  l1.requests().set_consumer(&request_listener_, static_cast<std::uint32_t>(l1s_.size()));
+  l1.requests().set_consumer(this, static_cast<std::uint32_t>(l1s_.size()));
   // Fills are pushed only in tick(), each ready response_delay_ cycles later.
   l1.set_fill_lead(response_delay_);
   l1s_.push_back(&l1);
@@ -37,7 +37,7 @@ void L2Cache::attach(L1Cache& l1) {
 // unblocked tick reads request_ready_); while blocked a tick makes no lookup, so a tick for
 // a request alone would change nothing, and the tick that unblocks (a return) asks
 // next_active() again.
-void L2Cache::on_request(std::uint32_t l1, Cycle ready) {
+void L2Cache::on_input(std::uint32_t l1, Cycle ready) {
   if (ready < request_ready_[l1]) {
     request_ready_[l1] = ready;
     request_line_[l1] = l1s_[l1]->requests().front();

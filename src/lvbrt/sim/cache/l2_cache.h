@@ -33,6 +33,8 @@ class L2Cache final : public Component, public MemoryClient {
   Cycle next_active() const override;
   bool busy() const override;
   void dump(std::ostream& os) const override;
+  /// A push to L1 l1's request queue (the queues name the L2 with a port).
+  void on_input(std::uint32_t l1, Cycle ready) override;
 
   // MemoryClient
   void on_complete(std::uint64_t id, Ps t) override;
@@ -44,23 +46,6 @@ class L2Cache final : public Component, public MemoryClient {
 
  private:
   bool lookup(std::size_t l1, std::uint64_t line, Cycle now);  // false: refused (MSHRs full)
-  void on_request(std::uint32_t l1, Cycle ready);  // a push to L1 l1's request queue
-
-  // The consumer of the L1 request queues in the L2's place. It belongs to no engine (like an
-  // owner-ticked L1), so the queues' wakes go nowhere; it hands each push to on_request,
-  // which wakes the L2 only for a new queue head and only while the L2 is not blocked.
-  class RequestListener final : public Component {
-   public:
-    explicit RequestListener(L2Cache& l2) : Component(l2.name() + ".requests", l2.clock()), l2_(l2) {}
-    void on_input(std::uint32_t l1, Cycle ready) override { l2_.on_request(l1, ready); }
-    void tick(Cycle) override {}
-    Cycle next_active() const override { return kNever; }
-    bool busy() const override { return false; }
-    void dump(std::ostream&) const override {}
-
-   private:
-    L2Cache& l2_;
-  };
 
   L2Config config_;
   CacheCounters c_;
@@ -70,7 +55,6 @@ class L2Cache final : public Component, public MemoryClient {
   TagArray tags_;
   MshrFile mshr_;
   std::vector<L1Cache*> l1s_;
-  RequestListener request_listener_{*this};
   // Ready cycle and line of each L1 request queue's head (kNever when empty), kept here so
   // the round-robin scan and a refused or bank-conflicted lookup read no L1's queue.
   std::vector<Cycle> request_ready_;

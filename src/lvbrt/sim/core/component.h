@@ -37,9 +37,11 @@ class Component {
   virtual bool busy() const = 0;
   /// One or more lines describing the state, for the watchdog's dump.
   virtual void dump(std::ostream& os) const = 0;
-  /// Called when an entry is pushed to a queue that names this component as consumer with a
-  /// port (TimedQueue::set_consumer(c, port)), besides the usual wake: a component serving
-  /// many queues (the trace front end) can then visit only the ones with work.
+  /// Called, instead of the wake, when an entry is pushed to a queue that names this
+  /// component as consumer with a port (TimedQueue::set_consumer(c, port)): the component
+  /// wakes itself for the entry's ready cycle when it needs to, and one serving many queues
+  /// (the L2) can keep each queue's head without looking at them all. A component that names
+  /// a port overrides this.
   virtual void on_input(std::uint32_t port, Cycle ready) {
     (void)port, (void)ready;
   }

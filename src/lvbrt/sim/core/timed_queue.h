@@ -15,7 +15,8 @@
 namespace lvbrt::sim {
 
 /// Ring buffer of (ready cycle, value). Ready cycles must not decrease (FIFO order); the
-/// consumer, when set, is woken for each entry's ready cycle.
+/// consumer, when set, is woken for each entry's ready cycle, or, when it named a port, told
+/// of the entry (Component::on_input) and left to wake itself.
 template <class T>
 class TimedQueue {
  public:
@@ -23,8 +24,9 @@ class TimedQueue {
     assert(capacity >= 1 && delay >= 1);
   }
 
-  /// The component that pops this queue; it is woken when an entry becomes visible, and with
-  /// a port also told which queue (Component::on_input).
+  /// The component that pops this queue; it is woken when an entry becomes visible, or with a
+  /// port told which queue and when instead (Component::on_input), so that it can skip the
+  /// wakes it does not need (an L2 blocked on full MSHRs, an L1 whose owner ticks it).
   void set_consumer(Component* c, std::uint32_t port = kNoPort) { consumer_ = c, port_ = port; }
   static constexpr std::uint32_t kNoPort = 0xffffffffu;
 
@@ -49,15 +51,13 @@ class TimedQueue {
     s.value = value;
     ++size_;
     back_ready_ = ready;
-    if (consumer_) {
-      consumer_->wake(ready);
-      if (port_ != kNoPort) consumer_->on_input(port_, ready);
-    }
+    notify(ready);
   }
 
   /// Pushes `values` ready one cycle apart from first_ready (>= the last entry's ready cycle).
-  /// The consumer is told once, of first_ready: wakes and on_input keep the earliest cycle
-  /// they are given, so the later entries' notices would change nothing.
+  /// The consumer is told once, of first_ready: a wake keeps the earliest cycle it is given,
+  /// and on_input learns of the earliest entry, the one that matters to a consumer which
+  /// pops in order.
   /// Precondition: size() + values.size() <= capacity().
   void push_consecutive(Cycle first_ready, std::span<const T> values) {
     if (values.empty()) return;
@@ -72,10 +72,7 @@ class TimedQueue {
     }
     size_ += values.size();
     back_ready_ = ready - 1;
-    if (consumer_) {
-      consumer_->wake(first_ready);
-      if (port_ != kNoPort) consumer_->on_input(port_, first_ready);
-    }
+    notify(first_ready);
   }
 
   /// True when the head entry is visible at cycle now.
@@ -116,6 +113,14 @@ class TimedQueue {
   }
 
  private:
+  void notify(Cycle ready) {
+    if (!consumer_) return;
+    if (port_ == kNoPort)
+      consumer_->wake(ready);
+    else
+      consumer_->on_input(port_, ready);
+  }
+
   struct Slot {
     Cycle ready = 0;
     T value{};
