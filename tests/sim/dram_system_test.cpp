@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
+#include <string>
 #include <random>
 #include <set>
 #include <tuple>
@@ -46,6 +48,37 @@ TEST(AddressMap, NonPowerOfTwoChannelsIsABijection) {
     const DramLocation l = m.decode(a);
     EXPECT_LT(l.channel, 6u);
     EXPECT_TRUE(seen.insert({l.channel, l.bank, l.row, l.column}).second) << a;
+  }
+}
+
+// A map whose fields are split into several runs (decode's general path) and the default map
+// (one run per field) both give each field the mask's bits in order, read bit by bit here.
+TEST(AddressMap, FieldsGatherTheirMaskBitsInOrder) {
+  for (const char* mask : {"RRRR.RRRBRRRR.RRBCCBCC.CCCSSSSS", "RRRR.RRRRRRRR.RRBBBCCC.CCCSSSSS", "RRRRRRBBCC0CCBSSCC"}) {
+    SCOPED_TRACE(mask);
+    const AddressMap m(4, 9, mask, 8);
+    std::string bits;  // least significant first, without '.'
+    for (const char* c = mask + std::strlen(mask); c != mask;)
+      if (*--c != '.') bits += *c;
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < 20000; ++i) {
+      const std::uint64_t a = rng() % (std::uint64_t{1} << 36);
+      const std::uint64_t local = ((a >> 9) / 4 << 9) | (a & 511);
+      std::uint64_t row = 0, bank = 0, column = 0;
+      int row_bit = 0, bank_bit = 0, column_bit = 0;
+      for (std::size_t b = 0; b < 40; ++b) {
+        const char f = b < bits.size() ? bits[b] : 'R';
+        const std::uint64_t v = (local >> b) & 1;
+        if (f == 'R') row |= v << row_bit++;
+        if (f == 'B') bank |= v << bank_bit++;
+        if (f == 'C') column |= v << column_bit++;
+      }
+      const DramLocation l = m.decode(a);
+      ASSERT_EQ(l.channel, (a >> 9) % 4) << a;
+      ASSERT_EQ(l.bank, bank) << a;
+      ASSERT_EQ(l.column, column) << a;
+      ASSERT_EQ(l.row, static_cast<std::uint32_t>(row)) << a;
+    }
   }
 }
 

@@ -39,6 +39,13 @@ AddressMap::AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const 
   const auto top = static_cast<std::uint8_t>(field_of_bit.size());
   add_run({0, 0, top, static_cast<std::uint8_t>(32 - dst[0] < 64 - top ? 32 - dst[0] : 64 - top), dst[0]});
   for (Run& r : runs_) r.mask = r.width >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << r.width) - 1;
+  int runs_of[3] = {0, 0, 0};
+  Run* const only_run[3] = {&row_, &bank_, &column_};
+  for (const Run& r : runs_) {
+    ++runs_of[r.field];
+    *only_run[r.field] = r;  // a field's first run starts at its bit 0 (dst 0)
+  }
+  one_run_per_field_ = runs_of[0] <= 1 && runs_of[1] <= 1 && runs_of[2] <= 1;
 }
 
 // A run that continues the previous one in both the address and the field (the mask's top
@@ -54,21 +61,10 @@ void AddressMap::add_run(Run r) {
   runs_.push_back(r);
 }
 
-DramLocation AddressMap::decode(std::uint64_t addr) const {
-  const std::uint64_t chunk = addr >> channel_bit_;
-  const std::uint64_t low = addr & ((std::uint64_t{1} << channel_bit_) - 1);
-  std::uint64_t channel, rest;
-  if (pow2_channels_) {
-    channel = chunk & (channels_ - 1);
-    rest = chunk >> channel_shift_;
-  } else {
-    channel = chunk % channels_;
-    rest = chunk / channels_;
-  }
-  const std::uint64_t local = (rest << channel_bit_) | low;
-  std::uint64_t fields[4] = {0, 0, 0, 0};
+DramLocation AddressMap::decode_runs(std::uint32_t channel, std::uint64_t local) const {
+  std::uint64_t fields[3] = {0, 0, 0};
   for (const Run& r : runs_) fields[r.field] |= ((local >> r.src) & r.mask) << r.dst;
-  return {static_cast<std::uint32_t>(channel), static_cast<std::uint32_t>(fields[1]), static_cast<std::uint32_t>(fields[0]),
+  return {channel, static_cast<std::uint32_t>(fields[1]), static_cast<std::uint32_t>(fields[0]),
           static_cast<std::uint32_t>(fields[2])};
 }
 

@@ -23,7 +23,25 @@ class AddressMap {
   /// Throws std::invalid_argument with a message naming the problem for a bad mask.
   AddressMap(std::uint32_t channels, std::uint32_t channel_bit, const std::string& mask, std::uint32_t banks);
 
-  DramLocation decode(std::uint64_t addr) const;
+  DramLocation decode(std::uint64_t addr) const {
+    const std::uint64_t chunk = addr >> channel_bit_;
+    const std::uint64_t low = addr & ((std::uint64_t{1} << channel_bit_) - 1);
+    std::uint64_t channel, rest;
+    if (pow2_channels_) {
+      channel = chunk & (channels_ - 1);
+      rest = chunk >> channel_shift_;
+    } else {
+      channel = chunk % channels_;
+      rest = chunk / channels_;
+    }
+    const std::uint64_t local = (rest << channel_bit_) | low;
+    if (!one_run_per_field_) return decode_runs(static_cast<std::uint32_t>(channel), local);
+    // Each field is one run of the local address (the default map: row, bank and column
+    // are contiguous), so a field is one shift and mask, the run loop's only iteration.
+    return {static_cast<std::uint32_t>(channel), static_cast<std::uint32_t>((local >> bank_.src) & bank_.mask),
+            static_cast<std::uint32_t>((local >> row_.src) & row_.mask),
+            static_cast<std::uint32_t>((local >> column_.src) & column_.mask)};
+  }
   /// Only the channel field of decode(addr) (what the facade's can_accept needs).
   std::uint32_t channel(std::uint64_t addr) const {
     const std::uint64_t chunk = addr >> channel_bit_;
@@ -41,11 +59,16 @@ class AddressMap {
     std::uint8_t src, width, dst;
   };
   void add_run(Run r);
+  DramLocation decode_runs(std::uint32_t channel, std::uint64_t local) const;  // any map
 
   std::uint32_t channels_, channel_bit_;
   bool pow2_channels_;
   std::uint32_t channel_shift_ = 0;
   std::vector<Run> runs_;
+  // When no field has more than one run: each field's run (mask 0 for a field without bits),
+  // which decode() applies directly.
+  bool one_run_per_field_ = false;
+  Run row_{}, bank_{}, column_{};
   std::uint32_t bank_bits_ = 0, column_bits_ = 0, byte_bits_ = 0;
 };
 

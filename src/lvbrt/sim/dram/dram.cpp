@@ -111,7 +111,7 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
 void Dram::enqueue(const MemRequest& r, Ps now) {
   const DramLocation loc = map_.decode(r.addr);
   const Cycle visible = clock().cycle_after(now);
-  channels_[loc.channel].enqueue(r.id, r.client, loc, r.bytes, r.write, visible);
+  channels_[loc.channel].enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible);
   channel_next_[loc.channel] = channels_[loc.channel].next_active();
   next_ = std::min(next_, visible);
   wake(visible);

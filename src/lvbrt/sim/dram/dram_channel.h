@@ -54,9 +54,10 @@ class DramChannel {
 
   /// Room for another request (the queue holds requests until their last column command).
   bool can_accept() const { return held_ < capacity_; }
-  /// A request decoded to this channel, visible from cycle `visible`.
-  void enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes, bool write,
-               Cycle visible);
+  /// A request decoded to this channel (bank and row of its DramLocation), visible from cycle
+  /// `visible`.
+  void enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row, std::uint32_t bytes,
+               bool write, Cycle visible);
 
   /// Does cycle c's work; a request whose last column command issues in c is appended to
   /// `done` (at most one per tick, with its completion cycle). Returns true when a queue slot
