@@ -96,6 +96,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   pop_front_done(arrivals_, arrivals_head_);
   next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
   assign_idle_banks();
+  refresh_next_command();
 }
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
@@ -145,7 +146,8 @@ void DramChannel::assign_idle_banks() {
   }
 }
 
-void DramChannel::update_bank(std::uint32_t b) {
+// The per-command steps below are inlined into issue(), their caller once per command.
+[[gnu::always_inline]] inline void DramChannel::update_bank(std::uint32_t b) {
   stale_banks_ |= std::uint64_t{1} << b;
   const Bank& bank = banks_[b];
   column_banks_ &= ~(std::uint64_t{1} << b);
@@ -175,7 +177,7 @@ void DramChannel::update_bank(std::uint32_t b) {
 // limits) and with an ACT (the ACT limit), which mark every bank whose step reads that limit.
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
-void DramChannel::plan_commands() {
+[[gnu::always_inline]] inline void DramChannel::plan_commands() {
   for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
     const auto b = static_cast<std::size_t>(std::countr_zero(stale));
     const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
@@ -188,7 +190,13 @@ void DramChannel::plan_commands() {
   next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
 }
 
-void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
+[[gnu::always_inline]] inline void DramChannel::refresh_next_command() {
+  if (stale_banks_ == 0) return;
+  plan_commands();
+  stale_banks_ = 0;
+}
+
+[[gnu::always_inline]] inline void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
   Bank& bank = banks_[b];
   if (cmd == DramCommand::kActivate) {
     bank.open_row = row;
@@ -199,11 +207,13 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
     Cycle& act_limit = step_limit_[kStepActivate];
     act_limit = c + t_.tRRD;
     stale_banks_ |= all_banks_ & ~column_banks_ & ~idle_banks_;  // the ACT limit moves (tRRD, tFAW): row steps
-    faw_[faw_pos_] = c;
-    faw_pos_ = (faw_pos_ + 1) % 4;
-    ++acts_;
-    if (t_.tFAW && acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
-      act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
+    if (t_.tFAW) {  // the ring of the last four ACTs is read only for tFAW
+      faw_[faw_pos_] = c;
+      faw_pos_ = (faw_pos_ + 1) % 4;
+      ++acts_;
+      if (acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
+        act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
+    }
     ++*stats_.activates;
   } else {
     bank.open_row = kNoRow;
@@ -219,7 +229,7 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
 // move the completion (refresh, later commands and the queue touch only requests still
 // held), so the request is handed over now with its completion cycle, and its latency, a
 // sum in the histogram, is counted now.
-void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
@@ -247,7 +257,7 @@ void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& 
 
 // All-bank refresh (off by default): once due, stop new row and column work, close every
 // bank as its tRAS/tWTP/tRTP allow, then REF; banks reopen tRFC later.
-bool DramChannel::refresh_step(Cycle c) {
+void DramChannel::refresh_step(Cycle c) {
   for (std::uint32_t b = 0; b < banks_.size(); ++b) {
     Bank& bank = banks_[b];
     if (bank.open_row != kNoRow) {
@@ -255,31 +265,31 @@ bool DramChannel::refresh_step(Cycle c) {
         row_command(c, b, DramCommand::kPrecharge, bank.open_row);
         cmd_ok_ = c + 1;
       }
-      return true;
+      return;
     }
   }
   Cycle ready = 0;
   for (const Bank& bank : banks_) ready = std::max(ready, bank.act_ok);
-  if (c < ready) return true;
+  if (c < ready) return;
   for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
   for (std::uint32_t b = 0; b < banks_.size(); ++b) update_bank(b);
   ++*stats_.refreshes;
   log(c, DramCommand::kRefresh, 0, 0, 0);
   cmd_ok_ = c + 1;
   refresh_due_ += t_.tREFI;
-  return true;
 }
 
 bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
   if (c >= refresh_due_) {
     refresh_step(c);
+    refresh_next_command();
     return false;
   }
   const auto nbk = static_cast<std::uint32_t>(banks_.size());
   // Column commands first, then row commands; banks taken round-robin from prio_. Which bank
   // is legal is unpredictable, so the legal ones are gathered as bit masks without branches
-  // and the first at or after prio_ wins. tick() planned after the last change, so
+  // and the first at or after prio_ wins. The channel was planned after the last change, so
   // command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
@@ -292,18 +302,16 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);
     return static_cast<std::uint32_t>(std::countr_zero(at_or_after ? at_or_after : legal));
   };
+  bool freed = false;
   if (column_legal) {
     const std::uint32_t b = first_from_prio(column_legal);
-    const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
+    freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
     column(c, b, done);
     cmd_ok_ = c + 1;
     prio_ = b + 1 == nbk ? 0 : b + 1;
     if (freed) assign_idle_banks();
-    return freed;
-  }
-  const int row_bank = row_legal ? static_cast<int>(first_from_prio(row_legal)) : -1;
-  if (row_bank >= 0) {
-    const auto b = static_cast<std::uint32_t>(row_bank);
+  } else if (row_legal) {
+    const std::uint32_t b = first_from_prio(row_legal);
     const Bank& bank = banks_[b];
     if (bank.open_row == kNoRow)
       row_command(c, b, DramCommand::kActivate, slots_[static_cast<std::size_t>(bank.current)].row);
@@ -312,7 +320,8 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     cmd_ok_ = c + 1;
     prio_ = b + 1 == nbk ? 0 : b + 1;
   }
-  return false;
+  refresh_next_command();
+  return freed;
 }
 
 }  // namespace lvbrt::sim

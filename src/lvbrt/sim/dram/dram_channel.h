@@ -90,15 +90,16 @@ class DramChannel {
   // The command a bank's current request needs next; indexes the channel-level constraints.
   enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
 
+  // The two parts of a tick; each ends with the channel planned (refresh_next_command()).
   void accept_arrivals(Cycle c);
-  void assign_idle_banks();
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
+  void assign_idle_banks();
   void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
   void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
   void refresh_next_command();  // plan_commands() after a state change
-  bool refresh_step(Cycle c);
+  void refresh_step(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
 
   const DramTiming t_;
@@ -138,7 +139,7 @@ class DramChannel {
   // Channel-level earliest cycle per step: RD and WR (tCCD, turnarounds), none for PRE, ACT
   // (tRRD and, when on, tFAW). Updated with the commands that move them.
   Cycle step_limit_[kSteps] = {0, 0, 0, 0};
-  Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
+  Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), kept only when tFAW is on
   std::uint32_t faw_pos_ = 0, acts_ = 0;
   Cycle refresh_due_ = kNever;         // next all-bank refresh; kNever when refresh is off
   // The minimum of command_ok_ as of the last bank or channel-limit change (commands,
@@ -157,23 +158,17 @@ class DramChannel {
 };
 
 // The per-cycle path is inline so the facade's pass over its channels makes no call for a
-// channel's tick; the work per command (issue(), arrivals, bank assignment) stays out of line.
-
-inline void DramChannel::refresh_next_command() {
-  if (stale_banks_ == 0) return;
-  plan_commands();
-  stale_banks_ = 0;
-}
+// channel's tick; the work per arrival and per command stays out of line.
 
 // A tick does a part's work exactly when that part's cycle has come: the head arrival's
 // visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
-// is kept current by the code that changes its inputs. A completion needs no tick of its
+// is kept current by the code that changes its inputs: only the two parts change the banks or
+// the channel limits, and each plans the channel before it returns, so issue() finds it
+// planned and next_issue_ is current when the tick ends. A completion needs no tick of its
 // own: it is handed over at the last column command (column()).
 inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
   if (next_arrival_ <= c) accept_arrivals(c);
-  refresh_next_command();
   const bool freed = next_issue_ <= c && issue(c, done);
-  refresh_next_command();
   next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
   return freed;
 }
