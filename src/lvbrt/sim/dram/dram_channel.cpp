@@ -286,10 +286,9 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     refresh_next_command();
     return false;
   }
-  const auto nbk = static_cast<std::uint32_t>(banks_.size());
-  // Column commands first, then row commands; banks taken round-robin from prio_. Which bank
-  // is legal is unpredictable, so the legal ones are gathered as bit masks without branches
-  // and the first at or after prio_ wins. The channel was planned after the last change, so
+  // Column commands first, then row commands; banks taken round-robin (from_prio_). Which
+  // bank is legal is unpredictable, so the legal ones are gathered as bit masks without
+  // branches and the first at or after the round-robin start wins. The channel was planned after the last change, so
   // command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
@@ -299,7 +298,7 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   }
   const std::uint64_t column_legal = legal_now & column_banks_, row_legal = legal_now & ~column_banks_;
   const auto first_from_prio = [this](std::uint64_t legal) {
-    const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);
+    const std::uint64_t at_or_after = legal & from_prio_;
     return static_cast<std::uint32_t>(std::countr_zero(at_or_after ? at_or_after : legal));
   };
   bool freed = false;
@@ -308,7 +307,7 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
     column(c, b, done);
     cmd_ok_ = c + 1;
-    prio_ = b + 1 == nbk ? 0 : b + 1;
+    from_prio_ = (~std::uint64_t{0} << b) << 1;
     if (freed) assign_idle_banks();
   } else if (row_legal) {
     const std::uint32_t b = first_from_prio(row_legal);
@@ -318,7 +317,7 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     else
       row_command(c, b, DramCommand::kPrecharge, bank.open_row);
     cmd_ok_ = c + 1;
-    prio_ = b + 1 == nbk ? 0 : b + 1;
+    from_prio_ = (~std::uint64_t{0} << b) << 1;
   }
   refresh_next_command();
   return freed;

@@ -134,7 +134,10 @@ class DramChannel {
   // Entries before the head are taken; the vector is compacted now and then (pop_front).
   std::size_t arrivals_head_ = 0;
   std::uint32_t held_ = 0;
-  std::uint32_t prio_ = 0;            // round-robin start for command selection
+  // Round-robin start for command selection, as the banks at or after it: the banks after the
+  // last one served. After the last bank that set is empty, and an empty set selects from
+  // bank 0, where the round robin wraps to.
+  std::uint64_t from_prio_ = ~std::uint64_t{0};
   Cycle cmd_ok_ = 0;
   // Channel-level earliest cycle per step: RD and WR (tCCD, turnarounds), none for PRE, ACT
   // (tRRD and, when on, tFAW). Updated with the commands that move them.
