@@ -61,19 +61,6 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   plan_commands();
 }
 
-void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
-                          std::uint32_t bytes, bool write, Cycle visible) {
-  assert(can_accept());
-  const int s = free_.back();
-  free_.pop_back();
-  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
-  slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
-  arrivals_.push_back(s);
-  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
-  ++held_;
-  next_ = std::min(next_, visible);
-}
-
 void DramChannel::log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
   if (log_) log_->push_back({c, cmd, bank, row, id});
 }

@@ -5,6 +5,7 @@
 // may issue and skip the cycles in between; a tick in any other cycle changes nothing.
 
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -161,7 +162,21 @@ class DramChannel {
 };
 
 // The per-cycle path is inline so the facade's pass over its channels makes no call for a
-// channel's tick; the work per arrival and per command stays out of line.
+// channel's tick, and so is enqueue(), a few stores the facade would otherwise call for; the
+// work per arrival and per command stays out of line.
+
+inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
+                                 std::uint32_t bytes, bool write, Cycle visible) {
+  assert(can_accept());
+  const int s = free_.back();
+  free_.pop_back();
+  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
+  slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
+  arrivals_.push_back(s);
+  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
+  ++held_;
+  next_ = std::min(next_, visible);
+}
 
 // A tick does a part's work exactly when that part's cycle has come: the head arrival's
 // visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
