@@ -83,7 +83,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   pop_front_done(arrivals_, arrivals_head_);
   next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
   assign_idle_banks();
-  refresh_next_command();
+  plan_assignments();
 }
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
@@ -164,23 +164,41 @@ void DramChannel::assign_idle_banks() {
 // limits) and with an ACT (the ACT limit), which mark every bank whose step reads that limit.
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
-[[gnu::always_inline]] inline void DramChannel::plan_commands() {
-  for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
-    const auto b = static_cast<std::size_t>(std::countr_zero(stale));
-    const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
-    command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
-  }
-  Cycle n = kNever;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
-    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
+[[gnu::always_inline]] inline void DramChannel::set_next_command(Cycle n) {
   next_command_ = n;
   next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
 }
 
-[[gnu::always_inline]] inline void DramChannel::refresh_next_command() {
-  if (stale_banks_ == 0) return;
-  plan_commands();
+[[gnu::always_inline]] inline Cycle DramChannel::plan_stale_banks() {
+  Cycle n = kNever;
+  for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
+    const auto b = static_cast<std::size_t>(std::countr_zero(stale));
+    const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
+    command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
+    n = std::min(n, command_ok_[b]);
+  }
   stale_banks_ = 0;
+  return n;
+}
+
+[[gnu::always_inline]] inline void DramChannel::plan_commands() {
+  plan_stale_banks();
+  Cycle n = kNever;
+  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
+  set_next_command(n);
+}
+
+[[gnu::always_inline]] inline void DramChannel::refresh_next_command() {
+  if (stale_banks_ != 0) plan_commands();
+}
+
+// After arrivals, from a planned channel: the only change is requests handed to idle banks
+// (assign_idle_banks() touches no other bank and no channel limit), whose command_ok_ was
+// kNever, so the minimum over all banks can only fall to one of theirs.
+void DramChannel::plan_assignments() {
+  if (stale_banks_ == 0) return;
+  set_next_command(std::min(next_command_, plan_stale_banks()));
 }
 
 [[gnu::always_inline]] inline void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {

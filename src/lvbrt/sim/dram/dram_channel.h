@@ -91,15 +91,18 @@ class DramChannel {
   // The command a bank's current request needs next; indexes the channel-level constraints.
   enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
 
-  // The two parts of a tick; each ends with the channel planned (refresh_next_command()).
+  // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
   void assign_idle_banks();
   void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
-  void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
+  void set_next_command(Cycle n);  // next_command_ = n and the next_issue_ that follows
+  Cycle plan_stale_banks();     // recomputes the stale banks' command_ok_; returns their minimum
+  void plan_commands();         // plan_stale_banks(), then next_command_ from all banks
   void refresh_next_command();  // plan_commands() after a state change
+  void plan_assignments();      // the same after only assign_idle_banks() changed the channel
   void refresh_step(Cycle c);
   void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
 
