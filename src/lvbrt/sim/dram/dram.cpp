@@ -133,17 +133,15 @@ void Dram::tick(Cycle now) {
     } else {
       due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
     }
-    for (; due != 0; due &= due - 1) {
-      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
-      if (channels_[i].tick(now, done_)) {
-        freed = true;
-        for (std::size_t w = 0; w < client_words_; ++w) {
-          std::uint64_t& waiting = refused_[i * client_words_ + w];
-          to_notify_[w] |= waiting;
-          waiting = 0;
-        }
+    std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
+    freed = freed || freed_here != 0;
+    for (; freed_here != 0; freed_here &= freed_here - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(freed_here));
+      for (std::size_t w = 0; w < client_words_; ++w) {
+        std::uint64_t& waiting = refused_[i * client_words_ + w];
+        to_notify_[w] |= waiting;
+        waiting = 0;
       }
-      channel_next_[i] = channels_[i].next_active();
     }
   }
   Cycle next = kNever;

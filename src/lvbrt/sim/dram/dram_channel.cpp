@@ -284,7 +284,7 @@ void DramChannel::refresh_step(Cycle c) {
   refresh_due_ += t_.tREFI;
 }
 
-bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
   if (c >= refresh_due_) {
     refresh_step(c);
@@ -325,6 +325,31 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
     from_prio_ = (~std::uint64_t{0} << b) << 1;
   }
   refresh_next_command();
+  return freed;
+}
+
+// A tick does a part's work exactly when that part's cycle has come: the head arrival's
+// visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
+// is kept current by the code that changes its inputs: only the two parts change the banks or
+// the channel limits, and each plans the channel before it returns, so issue() finds it
+// planned and next_issue_ is current when the tick ends. A completion needs no tick of its
+// own: it is handed over at the last column command (column()).
+[[gnu::always_inline]] inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
+  if (next_arrival_ <= c) accept_arrivals(c);
+  const bool freed = next_issue_ <= c && issue(c, done);
+  next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
+  return freed;
+}
+
+// The channel ticks and their commands (tick(), issue() and its steps) are inlined here.
+std::uint64_t DramChannel::tick_due(DramChannel* channels, std::uint64_t due, Cycle c, std::vector<DramCompletion>& done,
+                                    Cycle* next) {
+  std::uint64_t freed = 0;
+  for (; due != 0; due &= due - 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(due));
+    freed |= std::uint64_t{channels[i].tick(c, done)} << i;
+    next[i] = channels[i].next_;
+  }
   return freed;
 }
 

@@ -60,10 +60,13 @@ class DramChannel {
   void enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row, std::uint32_t bytes,
                bool write, Cycle visible);
 
-  /// Does cycle c's work; a request whose last column command issues in c is appended to
-  /// `done` (at most one per tick, with its completion cycle). Returns true when a queue slot
-  /// was freed in this cycle, which is so whenever `done` grew.
-  bool tick(Cycle c, std::vector<DramCompletion>& done);
+  /// Does cycle c's work in channels[i] for each bit i of `due`, in index order, and writes
+  /// each one's next_active() to next[i]. A request whose last column command issues in c is
+  /// appended to `done` (at most one per channel, with its completion cycle). Returns the set
+  /// of channels that freed a queue slot in this cycle (every channel that appended to `done`
+  /// did). One call for all due channels, so a command costs no call of its own.
+  static std::uint64_t tick_due(DramChannel* channels, std::uint64_t due, Cycle c, std::vector<DramCompletion>& done,
+                                Cycle* next);
   /// Earliest cycle after the last tick with work; kNever when empty (and refresh off).
   Cycle next_active() const { return next_; }
   /// Holds requests (queued or being served). A request's data in flight after its last
@@ -91,6 +94,7 @@ class DramChannel {
   // The command a bank's current request needs next; indexes the channel-level constraints.
   enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
 
+  bool tick(Cycle c, std::vector<DramCompletion>& done);  // one channel's part of tick_due(); true: freed
   // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
@@ -164,10 +168,7 @@ class DramChannel {
   std::vector<CommandRecord>* log_ = nullptr;
 };
 
-// The per-cycle path is inline so the facade's pass over its channels makes no call for a
-// channel's tick, and so is enqueue(), a few stores the facade would otherwise call for; the
-// work per arrival and per command stays out of line.
-
+// enqueue() is inline: a few stores the facade would otherwise call for.
 inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
                                  std::uint32_t bytes, bool write, Cycle visible) {
   assert(can_accept());
@@ -179,19 +180,6 @@ inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::ui
   next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
   ++held_;
   next_ = std::min(next_, visible);
-}
-
-// A tick does a part's work exactly when that part's cycle has come: the head arrival's
-// visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
-// is kept current by the code that changes its inputs: only the two parts change the banks or
-// the channel limits, and each plans the channel before it returns, so issue() finds it
-// planned and next_issue_ is current when the tick ends. A completion needs no tick of its
-// own: it is handed over at the last column command (column()).
-inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
-  if (next_arrival_ <= c) accept_arrivals(c);
-  const bool freed = next_issue_ <= c && issue(c, done);
-  next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
-  return freed;
 }
 
 }  // namespace lvbrt::sim
