@@ -61,10 +61,6 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   plan_commands();
 }
 
-void DramChannel::log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
-  if (log_) log_->push_back({c, cmd, bank, row, id});
-}
-
 // Arrivals become visible in order (their visible cycles never decrease).
 void DramChannel::accept_arrivals(Cycle c) {
   std::size_t n = arrivals_head_;

@@ -108,7 +108,10 @@ class DramChannel {
   void refresh_next_command();  // plan_commands() after a state change
   void plan_assignments();      // the same after only assign_idle_banks() changed the channel
   void refresh_step(Cycle c);
-  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
+  // Inline, so a command computes the record's fields only when a log is set.
+  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
+    if (log_) log_->push_back({c, cmd, bank, row, id});
+  }
 
   const DramTiming t_;
   const DerivedTiming d_;
