@@ -128,8 +128,11 @@ void Dram::tick(Cycle now) {
     std::uint64_t due = 0;
     if (skip_idle()) {
       const std::size_t end = std::min(channel_next_.size(), base + 64);
-      for (std::size_t g = base; g < end; g += kGroup)
-        for (std::size_t k = 0; k < kGroup; ++k) due |= std::uint64_t{channel_next_[g + k] <= now} << (g + k - base);
+      for (std::size_t g = base; g < end; g += kGroup) {  // a group's bits with constant shifts, then placed
+        std::uint64_t group = 0;
+        for (std::size_t k = 0; k < kGroup; ++k) group |= std::uint64_t{channel_next_[g + k] <= now} << k;
+        due |= group << (g - base);
+      }
     } else {
       due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
     }
