@@ -61,6 +61,12 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   plan_commands();
 }
 
+// The test inline: in about half the calls (random trace) no idle bank has a request waiting,
+// and then the loop would change nothing.
+[[gnu::always_inline]] inline void DramChannel::assign_idle_banks() {
+  if ((idle_banks_ & queued_banks_) != 0) assign_waiting_requests();
+}
+
 // Arrivals become visible in order (their visible cycles never decrease).
 void DramChannel::accept_arrivals(Cycle c) {
   std::size_t n = arrivals_head_;
@@ -87,7 +93,7 @@ void DramChannel::accept_arrivals(Cycle c) {
 // row buffer cannot change before this request's own commands. A bank is shown only its own
 // waiting requests (in arrival order, as the channel-wide queue filtered to the bank), so
 // banks with none waiting are not asked.
-void DramChannel::assign_idle_banks() {
+void DramChannel::assign_waiting_requests() {
   bool left_idle = true;
   while (left_idle && queued_banks_ != 0) {
     // The banks to ask, in bank order. A pass changes only the banks it assigns, so the set

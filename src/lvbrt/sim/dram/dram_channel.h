@@ -98,7 +98,8 @@ class DramChannel {
   // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
-  void assign_idle_banks();
+  void assign_idle_banks();        // assign_waiting_requests() when an idle bank has some
+  void assign_waiting_requests();
   void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
