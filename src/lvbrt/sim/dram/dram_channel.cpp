@@ -198,7 +198,7 @@ void DramChannel::assign_waiting_requests() {
 // After arrivals, from a planned channel: the only change is requests handed to idle banks
 // (assign_idle_banks() touches no other bank and no channel limit), whose command_ok_ was
 // kNever, so the minimum over all banks can only fall to one of theirs.
-void DramChannel::plan_assignments() {
+[[gnu::always_inline]] inline void DramChannel::plan_assignments() {
   if (stale_banks_ == 0) return;
   set_next_command(std::min(next_command_, plan_stale_banks()));
 }
