@@ -135,7 +135,7 @@ void DramChannel::assign_waiting_requests() {
   }
 }
 
-// The per-command steps below are inlined into issue(), their caller once per command.
+// The steps below run once per command or assignment; they are inlined into their callers.
 [[gnu::always_inline]] inline void DramChannel::update_bank(std::uint32_t b) {
   stale_banks_ |= std::uint64_t{1} << b;
   const Bank& bank = banks_[b];
@@ -160,17 +160,17 @@ void DramChannel::assign_waiting_requests() {
   }
 }
 
+[[gnu::always_inline]] inline void DramChannel::set_next_command(Cycle n) {
+  next_command_ = n;
+  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
+}
+
 // A bank's command is legal at cycle c exactly when c >= command_ok_[b]: both its bank-level
 // cycle and its step's channel limit have passed. A bank's own cycle and step change only in
 // update_bank(), which marks the bank stale; a channel limit moves only in column() (RD/WR
 // limits) and with an ACT (the ACT limit), which mark every bank whose step reads that limit.
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
-[[gnu::always_inline]] inline void DramChannel::set_next_command(Cycle n) {
-  next_command_ = n;
-  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
-}
-
 [[gnu::always_inline]] inline Cycle DramChannel::plan_stale_banks() {
   Cycle n = kNever;
   for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
@@ -295,8 +295,8 @@ void DramChannel::refresh_step(Cycle c) {
   }
   // Column commands first, then row commands; banks taken round-robin (from_prio_). Which
   // bank is legal is unpredictable, so the legal ones are gathered as bit masks without
-  // branches and the first at or after the round-robin start wins. The channel was planned after the last change, so
-  // command_ok_ is current (plan_commands()).
+  // branches and the first at or after the round-robin start wins. The channel was planned
+  // after the last change, so command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
     std::uint64_t group = 0;
