@@ -111,7 +111,7 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
 void Dram::enqueue(const MemRequest& r, Ps now) {
   const DramLocation loc = map_.decode(r.addr);
   const Cycle visible = clock().cycle_after(now);
-  channels_[loc.channel].enqueue(r.id, r.client, loc, r.bytes, r.write, visible);
+  channels_[loc.channel].enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible);
   channel_next_[loc.channel] = channels_[loc.channel].next_active();
   next_ = std::min(next_, visible);
   wake(visible);
@@ -128,22 +128,23 @@ void Dram::tick(Cycle now) {
     std::uint64_t due = 0;
     if (skip_idle()) {
       const std::size_t end = std::min(channel_next_.size(), base + 64);
-      for (std::size_t g = base; g < end; g += kGroup)
-        for (std::size_t k = 0; k < kGroup; ++k) due |= std::uint64_t{channel_next_[g + k] <= now} << (g + k - base);
+      for (std::size_t g = base; g < end; g += kGroup) {  // a group's bits with constant shifts, then placed
+        std::uint64_t group = 0;
+        for (std::size_t k = 0; k < kGroup; ++k) group |= std::uint64_t{channel_next_[g + k] <= now} << k;
+        due |= group << (g - base);
+      }
     } else {
       due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
     }
-    for (; due != 0; due &= due - 1) {
-      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(due));
-      if (channels_[i].tick(now, done_)) {
-        freed = true;
-        for (std::size_t w = 0; w < client_words_; ++w) {
-          std::uint64_t& waiting = refused_[i * client_words_ + w];
-          to_notify_[w] |= waiting;
-          waiting = 0;
-        }
+    std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
+    freed = freed || freed_here != 0;
+    for (; freed_here != 0; freed_here &= freed_here - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(freed_here));
+      for (std::size_t w = 0; w < client_words_; ++w) {
+        std::uint64_t& waiting = refused_[i * client_words_ + w];
+        to_notify_[w] |= waiting;
+        waiting = 0;
       }
-      channel_next_[i] = channels_[i].next_active();
     }
   }
   Cycle next = kNever;

@@ -61,21 +61,10 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   plan_commands();
 }
 
-void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes,
-                          bool write, Cycle visible) {
-  assert(can_accept());
-  const int s = free_.back();
-  free_.pop_back();
-  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
-  slots_[static_cast<std::size_t>(s)] = {id, visible, loc.bank, loc.row, client, atoms, write, -1, -1};
-  arrivals_.push_back(s);
-  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
-  ++held_;
-  next_ = std::min(next_, visible);
-}
-
-void DramChannel::log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
-  if (log_) log_->push_back({c, cmd, bank, row, id});
+// The test inline: in about half the calls (random trace) no idle bank has a request waiting,
+// and then the loop would change nothing.
+[[gnu::always_inline]] inline void DramChannel::assign_idle_banks() {
+  if ((idle_banks_ & queued_banks_) != 0) assign_waiting_requests();
 }
 
 // Arrivals become visible in order (their visible cycles never decrease).
@@ -96,6 +85,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   pop_front_done(arrivals_, arrivals_head_);
   next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
   assign_idle_banks();
+  plan_assignments();
 }
 
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
@@ -103,7 +93,7 @@ void DramChannel::accept_arrivals(Cycle c) {
 // row buffer cannot change before this request's own commands. A bank is shown only its own
 // waiting requests (in arrival order, as the channel-wide queue filtered to the bank), so
 // banks with none waiting are not asked.
-void DramChannel::assign_idle_banks() {
+void DramChannel::assign_waiting_requests() {
   bool left_idle = true;
   while (left_idle && queued_banks_ != 0) {
     // The banks to ask, in bank order. A pass changes only the banks it assigns, so the set
@@ -145,7 +135,8 @@ void DramChannel::assign_idle_banks() {
   }
 }
 
-void DramChannel::update_bank(std::uint32_t b) {
+// The steps below run once per command or assignment; they are inlined into their callers.
+[[gnu::always_inline]] inline void DramChannel::update_bank(std::uint32_t b) {
   stale_banks_ |= std::uint64_t{1} << b;
   const Bank& bank = banks_[b];
   column_banks_ &= ~(std::uint64_t{1} << b);
@@ -169,26 +160,50 @@ void DramChannel::update_bank(std::uint32_t b) {
   }
 }
 
+[[gnu::always_inline]] inline void DramChannel::set_next_command(Cycle n) {
+  next_command_ = n;
+  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
+}
+
 // A bank's command is legal at cycle c exactly when c >= command_ok_[b]: both its bank-level
 // cycle and its step's channel limit have passed. A bank's own cycle and step change only in
 // update_bank(), which marks the bank stale; a channel limit moves only in column() (RD/WR
 // limits) and with an ACT (the ACT limit), which mark every bank whose step reads that limit.
 // So recomputing the stale banks after the last change gives every bank's current value, and
 // it holds for every later cycle until the next change.
-void DramChannel::plan_commands() {
+[[gnu::always_inline]] inline Cycle DramChannel::plan_stale_banks() {
+  Cycle n = kNever;
   for (std::uint64_t stale = stale_banks_; stale != 0; stale &= stale - 1) {
     const auto b = static_cast<std::size_t>(std::countr_zero(stale));
     const Cycle ready = bank_ready_[b], channel = step_limit_[bank_step_[b]];
     command_ok_[b] = ready > channel ? ready : channel;  // idle banks: bank_ready_ is kNever
+    n = std::min(n, command_ok_[b]);
   }
+  stale_banks_ = 0;
+  return n;
+}
+
+[[gnu::always_inline]] inline void DramChannel::plan_commands() {
+  plan_stale_banks();
   Cycle n = kNever;
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
     for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
-  next_command_ = n;
-  next_issue_ = std::max(std::min(next_command_, refresh_due_), cmd_ok_);
+  set_next_command(n);
 }
 
-void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
+[[gnu::always_inline]] inline void DramChannel::refresh_next_command() {
+  if (stale_banks_ != 0) plan_commands();
+}
+
+// After arrivals, from a planned channel: the only change is requests handed to idle banks
+// (assign_idle_banks() touches no other bank and no channel limit), whose command_ok_ was
+// kNever, so the minimum over all banks can only fall to one of theirs.
+[[gnu::always_inline]] inline void DramChannel::plan_assignments() {
+  if (stale_banks_ == 0) return;
+  set_next_command(std::min(next_command_, plan_stale_banks()));
+}
+
+[[gnu::always_inline]] inline void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row) {
   Bank& bank = banks_[b];
   if (cmd == DramCommand::kActivate) {
     bank.open_row = row;
@@ -199,11 +214,13 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
     Cycle& act_limit = step_limit_[kStepActivate];
     act_limit = c + t_.tRRD;
     stale_banks_ |= all_banks_ & ~column_banks_ & ~idle_banks_;  // the ACT limit moves (tRRD, tFAW): row steps
-    faw_[faw_pos_] = c;
-    faw_pos_ = (faw_pos_ + 1) % 4;
-    ++acts_;
-    if (t_.tFAW && acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
-      act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
+    if (t_.tFAW) {  // the ring of the last four ACTs is read only for tFAW
+      faw_[faw_pos_] = c;
+      faw_pos_ = (faw_pos_ + 1) % 4;
+      ++acts_;
+      if (acts_ >= 4)  // faw_pos_: now the oldest of the last four ACTs
+        act_limit = std::max(act_limit, faw_[faw_pos_] + t_.tFAW);
+    }
     ++*stats_.activates;
   } else {
     bank.open_row = kNoRow;
@@ -219,7 +236,7 @@ void DramChannel::row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::ui
 // move the completion (refresh, later commands and the queue touch only requests still
 // held), so the request is handed over now with its completion cycle, and its latency, a
 // sum in the histogram, is counted now.
-void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
@@ -247,7 +264,7 @@ void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& 
 
 // All-bank refresh (off by default): once due, stop new row and column work, close every
 // bank as its tRAS/tWTP/tRTP allow, then REF; banks reopen tRFC later.
-bool DramChannel::refresh_step(Cycle c) {
+void DramChannel::refresh_step(Cycle c) {
   for (std::uint32_t b = 0; b < banks_.size(); ++b) {
     Bank& bank = banks_[b];
     if (bank.open_row != kNoRow) {
@@ -255,32 +272,31 @@ bool DramChannel::refresh_step(Cycle c) {
         row_command(c, b, DramCommand::kPrecharge, bank.open_row);
         cmd_ok_ = c + 1;
       }
-      return true;
+      return;
     }
   }
   Cycle ready = 0;
   for (const Bank& bank : banks_) ready = std::max(ready, bank.act_ok);
-  if (c < ready) return true;
+  if (c < ready) return;
   for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
   for (std::uint32_t b = 0; b < banks_.size(); ++b) update_bank(b);
   ++*stats_.refreshes;
   log(c, DramCommand::kRefresh, 0, 0, 0);
   cmd_ok_ = c + 1;
   refresh_due_ += t_.tREFI;
-  return true;
 }
 
-bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   assert(c >= next_issue_);  // so c >= cmd_ok_ and a bank or the refresh has work
   if (c >= refresh_due_) {
     refresh_step(c);
+    refresh_next_command();
     return false;
   }
-  const auto nbk = static_cast<std::uint32_t>(banks_.size());
-  // Column commands first, then row commands; banks taken round-robin from prio_. Which bank
-  // is legal is unpredictable, so the legal ones are gathered as bit masks without branches
-  // and the first at or after prio_ wins. tick() planned after the last change, so
-  // command_ok_ is current (plan_commands()).
+  // Column commands first, then row commands; banks taken round-robin (from_prio_). Which
+  // bank is legal is unpredictable, so the legal ones are gathered as bit masks without
+  // branches and the first at or after the round-robin start wins. The channel was planned
+  // after the last change, so command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
   for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
     std::uint64_t group = 0;
@@ -289,30 +305,54 @@ bool DramChannel::issue(Cycle c, std::vector<DramCompletion>& done) {
   }
   const std::uint64_t column_legal = legal_now & column_banks_, row_legal = legal_now & ~column_banks_;
   const auto first_from_prio = [this](std::uint64_t legal) {
-    const std::uint64_t at_or_after = legal & (~std::uint64_t{0} << prio_);
+    const std::uint64_t at_or_after = legal & from_prio_;
     return static_cast<std::uint32_t>(std::countr_zero(at_or_after ? at_or_after : legal));
   };
+  bool freed = false;
   if (column_legal) {
     const std::uint32_t b = first_from_prio(column_legal);
-    const bool freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
+    freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
     column(c, b, done);
     cmd_ok_ = c + 1;
-    prio_ = b + 1 == nbk ? 0 : b + 1;
+    from_prio_ = (~std::uint64_t{0} << b) << 1;
     if (freed) assign_idle_banks();
-    return freed;
-  }
-  const int row_bank = row_legal ? static_cast<int>(first_from_prio(row_legal)) : -1;
-  if (row_bank >= 0) {
-    const auto b = static_cast<std::uint32_t>(row_bank);
+  } else if (row_legal) {
+    const std::uint32_t b = first_from_prio(row_legal);
     const Bank& bank = banks_[b];
     if (bank.open_row == kNoRow)
       row_command(c, b, DramCommand::kActivate, slots_[static_cast<std::size_t>(bank.current)].row);
     else
       row_command(c, b, DramCommand::kPrecharge, bank.open_row);
     cmd_ok_ = c + 1;
-    prio_ = b + 1 == nbk ? 0 : b + 1;
+    from_prio_ = (~std::uint64_t{0} << b) << 1;
   }
-  return false;
+  refresh_next_command();
+  return freed;
+}
+
+// A tick does a part's work exactly when that part's cycle has come: the head arrival's
+// visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
+// is kept current by the code that changes its inputs: only the two parts change the banks or
+// the channel limits, and each plans the channel before it returns, so issue() finds it
+// planned and next_issue_ is current when the tick ends. A completion needs no tick of its
+// own: it is handed over at the last column command (column()).
+[[gnu::always_inline]] inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
+  if (next_arrival_ <= c) accept_arrivals(c);
+  const bool freed = next_issue_ <= c && issue(c, done);
+  next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
+  return freed;
+}
+
+// The channel ticks and their commands (tick(), issue() and its steps) are inlined here.
+std::uint64_t DramChannel::tick_due(DramChannel* channels, std::uint64_t due, Cycle c, std::vector<DramCompletion>& done,
+                                    Cycle* next) {
+  std::uint64_t freed = 0;
+  for (; due != 0; due &= due - 1) {
+    const auto i = static_cast<std::size_t>(std::countr_zero(due));
+    freed |= std::uint64_t{channels[i].tick(c, done)} << i;
+    next[i] = channels[i].next_;
+  }
+  return freed;
 }
 
 }  // namespace lvbrt::sim

@@ -5,6 +5,7 @@
 // may issue and skip the cycles in between; a tick in any other cycle changes nothing.
 
 #include <algorithm>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -54,14 +55,18 @@ class DramChannel {
 
   /// Room for another request (the queue holds requests until their last column command).
   bool can_accept() const { return held_ < capacity_; }
-  /// A request decoded to this channel, visible from cycle `visible`.
-  void enqueue(std::uint64_t id, std::uint16_t client, const DramLocation& loc, std::uint32_t bytes, bool write,
-               Cycle visible);
+  /// A request decoded to this channel (bank and row of its DramLocation), visible from cycle
+  /// `visible`.
+  void enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row, std::uint32_t bytes,
+               bool write, Cycle visible);
 
-  /// Does cycle c's work; a request whose last column command issues in c is appended to
-  /// `done` (at most one per tick, with its completion cycle). Returns true when a queue slot
-  /// was freed in this cycle, which is so whenever `done` grew.
-  bool tick(Cycle c, std::vector<DramCompletion>& done);
+  /// Does cycle c's work in channels[i] for each bit i of `due`, in index order, and writes
+  /// each one's next_active() to next[i]. A request whose last column command issues in c is
+  /// appended to `done` (at most one per channel, with its completion cycle). Returns the set
+  /// of channels that freed a queue slot in this cycle (every channel that appended to `done`
+  /// did). One call for all due channels, so a command costs no call of its own.
+  static std::uint64_t tick_due(DramChannel* channels, std::uint64_t due, Cycle c, std::vector<DramCompletion>& done,
+                                Cycle* next);
   /// Earliest cycle after the last tick with work; kNever when empty (and refresh off).
   Cycle next_active() const { return next_; }
   /// Holds requests (queued or being served). A request's data in flight after its last
@@ -89,16 +94,25 @@ class DramChannel {
   // The command a bank's current request needs next; indexes the channel-level constraints.
   enum Step : std::uint8_t { kStepRead, kStepWrite, kStepPrecharge, kStepActivate, kSteps };
 
+  bool tick(Cycle c, std::vector<DramCompletion>& done);  // one channel's part of tick_due(); true: freed
+  // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
-  void assign_idle_banks();
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
+  void assign_idle_banks();        // assign_waiting_requests() when an idle bank has some
+  void assign_waiting_requests();
   void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
-  void plan_commands();         // recomputes the stale banks' command_ok_ and next_command_
+  void set_next_command(Cycle n);  // next_command_ = n and the next_issue_ that follows
+  Cycle plan_stale_banks();     // recomputes the stale banks' command_ok_; returns their minimum
+  void plan_commands();         // plan_stale_banks(), then next_command_ from all banks
   void refresh_next_command();  // plan_commands() after a state change
-  bool refresh_step(Cycle c);
-  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id);
+  void plan_assignments();      // the same after only assign_idle_banks() changed the channel
+  void refresh_step(Cycle c);
+  // Inline, so a command computes the record's fields only when a log is set.
+  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
+    if (log_) log_->push_back({c, cmd, bank, row, id});
+  }
 
   const DramTiming t_;
   const DerivedTiming d_;
@@ -132,12 +146,15 @@ class DramChannel {
   // Entries before the head are taken; the vector is compacted now and then (pop_front).
   std::size_t arrivals_head_ = 0;
   std::uint32_t held_ = 0;
-  std::uint32_t prio_ = 0;            // round-robin start for command selection
+  // Round-robin start for command selection, as the banks at or after it: the banks after the
+  // last one served. After the last bank that set is empty, and an empty set selects from
+  // bank 0, where the round robin wraps to.
+  std::uint64_t from_prio_ = ~std::uint64_t{0};
   Cycle cmd_ok_ = 0;
   // Channel-level earliest cycle per step: RD and WR (tCCD, turnarounds), none for PRE, ACT
   // (tRRD and, when on, tFAW). Updated with the commands that move them.
   Cycle step_limit_[kSteps] = {0, 0, 0, 0};
-  Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), for tFAW
+  Cycle faw_[4] = {0, 0, 0, 0};       // last four ACT cycles (ring), kept only when tFAW is on
   std::uint32_t faw_pos_ = 0, acts_ = 0;
   Cycle refresh_due_ = kNever;         // next all-bank refresh; kNever when refresh is off
   // The minimum of command_ok_ as of the last bank or channel-limit change (commands,
@@ -155,26 +172,18 @@ class DramChannel {
   std::vector<CommandRecord>* log_ = nullptr;
 };
 
-// The per-cycle path is inline so the facade's pass over its channels makes no call for a
-// channel's tick; the work per command (issue(), arrivals, bank assignment) stays out of line.
-
-inline void DramChannel::refresh_next_command() {
-  if (stale_banks_ == 0) return;
-  plan_commands();
-  stale_banks_ = 0;
-}
-
-// A tick does a part's work exactly when that part's cycle has come: the head arrival's
-// visible cycle, the first cycle issue() has a command or a refresh step (next_issue_). Each
-// is kept current by the code that changes its inputs. A completion needs no tick of its
-// own: it is handed over at the last column command (column()).
-inline bool DramChannel::tick(Cycle c, std::vector<DramCompletion>& done) {
-  if (next_arrival_ <= c) accept_arrivals(c);
-  refresh_next_command();
-  const bool freed = next_issue_ <= c && issue(c, done);
-  refresh_next_command();
-  next_ = std::max(c + 1, std::min(next_arrival_, next_issue_));
-  return freed;
+// enqueue() is inline: a few stores the facade would otherwise call for.
+inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
+                                 std::uint32_t bytes, bool write, Cycle visible) {
+  assert(can_accept());
+  const int s = free_.back();
+  free_.pop_back();
+  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
+  slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
+  arrivals_.push_back(s);
+  next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
+  ++held_;
+  next_ = std::min(next_, visible);
 }
 
 }  // namespace lvbrt::sim
