@@ -122,7 +122,9 @@ void L1Cache::tick(Cycle now) {
   // Step 1: install at most one arriving line and queue its row for replay.
   if (fills_.ready(now)) {
     const std::uint64_t line = fills_.pop();
-    tags_.fill(line);
+    // Absent from the tags: a row is allocated only for a line they miss, a line has at most
+    // one row, and only that row's fill installs it.
+    tags_.install_absent(line);
     ++*c_.fills;
     const int row = rab_.find(line);
     assert(row >= 0 && "a fill always answers one of this cache's rows");
