@@ -41,7 +41,7 @@ TEST(MshrFile, ConsecutiveWaitersAreParkedInOrderAndCountAgainstTheRoom) {
   const int e = file.allocate(7);
   ASSERT_TRUE(file.add_waiter(e, 100));
   EXPECT_EQ(file.room(e), 5u);
-  file.add_consecutive_waiters(e, 40, 3);
+  file.add_waiters(e, 3, [](std::uint32_t i) { return 40 + i; });
   EXPECT_EQ(file.room(e), 2u);
   EXPECT_EQ(file.waiting(e), 4u);
   EXPECT_EQ(file.pop_waiter(e), 100u);

@@ -53,7 +53,7 @@ class Owner final : public Component {
     while (l1_.retries().ready(now)) l1_.retries().pop(), blocked_ = false, ++retries;
     auto& q = l1_.responses();
     if (q.ready(now)) {
-      const std::uint32_t t = q.pop();
+      const std::uint32_t t = q.pop().token;
       ++answers[t], answer_cycle[t] = now;
       return;
     }
@@ -177,7 +177,7 @@ TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
   EXPECT_EQ(joined.missed_row_room(), per_row - 1);
   EXPECT_EQ(joined.line_of(addr + 8), line);
   for (std::uint32_t t = 1; t <= 2; ++t) EXPECT_EQ(single.access(addr + 8 * t, t, t), AccessResult::kMergedMiss);
-  joined.join_missed_row(1, 2);
+  joined.join_missed_row(1, 1, 2);
   EXPECT_EQ(joined.missed_row_room(), per_row - 3);
   // The rest through access() on both, up to the Stall of a full row.
   for (L1Cache* l1 : {&single, &joined}) {
@@ -195,8 +195,11 @@ TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
   ASSERT_EQ(joined.responses().size(), per_row);
   for (std::uint32_t t = 0; t < per_row; ++t) {
     EXPECT_EQ(single.responses().next_ready(), joined.responses().next_ready());
-    EXPECT_EQ(single.responses().pop(), t);
-    EXPECT_EQ(joined.responses().pop(), t);
+    const ParkedToken a = single.responses().pop(), b = joined.responses().pop();
+    EXPECT_EQ(a.token, t);
+    EXPECT_EQ(b.token, t);
+    EXPECT_EQ(a.parked, t) << "token t looked up in cycle t";
+    EXPECT_EQ(b.parked, t);
   }
 }
 

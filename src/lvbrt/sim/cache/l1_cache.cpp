@@ -47,7 +47,7 @@ inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t toke
     return stall(now);
   }
   refused_line_ = kNoLine;
-  rab_.add_waiter(row, token);
+  rab_.add_waiter(row, {token, now});
   ++*c_.accesses, ++*c_.misses;
   requests_.push(now, line);
   waiting_line_ = line, waiting_row_ = row;
@@ -70,7 +70,7 @@ AccessResult L1Cache::look_up(std::uint64_t line, std::uint32_t token, Cycle now
   }
   int row = rab_.find(line);
   if (row >= 0) {
-    if (rab_.add_waiter(row, token)) {
+    if (rab_.add_waiter(row, {token, now})) {
       ++*c_.accesses, ++*c_.merged_misses;
       // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
       // is replayed right after the row's last queued one, which moves the row's end.

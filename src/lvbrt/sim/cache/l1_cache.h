@@ -34,6 +34,13 @@ namespace lvbrt::sim {
 enum class AccessResult : std::uint8_t { kHit, kMiss, kMergedMiss, kStall };
 const char* access_result_name(AccessResult r);
 
+/// A parked requester as the L1 hands it back: the owner's token and the cycle of the lookup
+/// that parked it (the owner's latency needs it, and the L1 has it at hand).
+struct ParkedToken {
+  std::uint32_t token;
+  Cycle parked;
+};
+
 class L1Cache final : public Component {
  public:
   /// `hop_latency`: cycles for a request to reach the L2 (>= 1).
@@ -41,13 +48,13 @@ class L1Cache final : public Component {
 
   /// One lookup by the owning unit in cycle `now` (at most one per cycle). A hit's data is
   /// ready at now + hit_latency; Miss and MergedMiss park `token`, which comes back on
-  /// responses() when the line arrives; Stall changes nothing except the stall counters and
+  /// responses() (with now) when the line arrives; Stall changes nothing except the stall counters and
   /// promises a notice on retries() once a retry may succeed.
   AccessResult access(std::uint64_t addr, std::uint32_t token, Cycle now) {
     const std::uint64_t line = addr >> line_shift_;
     // Most lookups join the row missed last (see waiting_line_); that case is inlined into
     // the owner's loop, everything else (including a full waiting row) is look_up's.
-    if (line == waiting_line_ && rab_.add_waiter(waiting_row_, token)) {
+    if (line == waiting_line_ && rab_.add_waiter(waiting_row_, {token, now})) {
       ++*c_.accesses, ++*c_.merged_misses;
       return AccessResult::kMergedMiss;
     }
@@ -60,11 +67,12 @@ class L1Cache final : public Component {
   /// that line would still join its row (MergedMiss) before one would Stall.
   std::uint32_t missed_row_room() const { return rab_.room(waiting_row_); }
   /// Right after access() returned Miss, until this cache's next tick: the owner's next
-  /// `count` lookups, all of that line, with the tokens first_token, first_token + 1, ...
-  /// (count <= missed_row_room()). Each joins the row, exactly as `count` calls of access()
-  /// would (MergedMiss, access() merging into the row missed last), in one call.
-  void join_missed_row(std::uint32_t first_token, std::uint32_t count) {
-    rab_.add_consecutive_waiters(waiting_row_, first_token, count);
+  /// `count` lookups, all of that line, with the tokens first_token, first_token + 1, ... in
+  /// the cycles first_cycle, first_cycle + 1, ... (count <= missed_row_room()). Each joins the
+  /// row, exactly as `count` calls of access() would (MergedMiss, access() merging into the
+  /// row missed last), in one call.
+  void join_missed_row(std::uint32_t first_token, Cycle first_cycle, std::uint32_t count) {
+    rab_.add_waiters(waiting_row_, count, [&](std::uint32_t i) { return ParkedToken{first_token + i, first_cycle + i}; });
     *c_.accesses += count, *c_.merged_misses += count;
   }
 
@@ -74,8 +82,8 @@ class L1Cache final : public Component {
   /// Lines delivered by the L2; this cache is their consumer.
   TimedQueue<std::uint64_t>& fills() { return fills_; }
   /// Replayed tokens for the owner, one visible per cycle; set the owner with set_consumer().
-  TimedQueue<std::uint32_t>& responses() { return responses_; }
-  const TimedQueue<std::uint32_t>& responses() const { return responses_; }
+  TimedQueue<ParkedToken>& responses() { return responses_; }
+  const TimedQueue<ParkedToken>& responses() const { return responses_; }
   /// Retry notices after a Stall (the value means nothing); a notice costs the owner no cycle.
   /// Separate from responses() because a started row's tokens are queued ahead of time.
   TimedQueue<std::uint8_t>& retries() { return retries_; }
@@ -150,9 +158,9 @@ class L1Cache final : public Component {
   CacheCounters c_;
   std::uint32_t line_shift_;
   TagArray tags_;
-  MshrFile rab_;
+  BasicMshrFile<ParkedToken> rab_;
   TimedQueue<std::uint64_t> requests_, fills_;
-  TimedQueue<std::uint32_t> responses_;
+  TimedQueue<ParkedToken> responses_;
   TimedQueue<std::uint8_t> retries_;
   std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
   int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_

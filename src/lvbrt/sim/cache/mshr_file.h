@@ -5,7 +5,8 @@
 // through a small chained hash index (at least two buckets per entry, so chains are about
 // one entry long), so a lookup costs the same for 16 RAB rows and 64 L2 MSHRs, and a release
 // only unlinks its entry (an open-addressing index had to shift the rest of the probe run
-// back, the costliest part of every fill).
+// back, the costliest part of every fill). The waiter type is the user's: L1 indices for the
+// L2 (MshrFile), a token with its park cycle for the RAB.
 
 #include <cassert>
 #include <cstdint>
@@ -14,10 +15,11 @@
 
 namespace lvbrt::sim {
 
-class MshrFile {
+template <class Waiter>
+class BasicMshrFile {
  public:
-  MshrFile(std::uint32_t entries, std::uint32_t waiters_per_entry)
-      : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry, 0), free_(entries) {
+  BasicMshrFile(std::uint32_t entries, std::uint32_t waiters_per_entry)
+      : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry), free_(entries) {
     for (std::uint32_t i = entries; i-- > 0;) free_[free_count_++] = static_cast<int>(i);
     std::uint32_t index_bits = 1;
     while ((std::size_t{1} << index_bits) < 2 * std::size_t{entries}) ++index_bits;
@@ -42,7 +44,7 @@ class MshrFile {
     return e;
   }
   /// Parks a waiter; false when the entry already holds waiters_per_entry.
-  bool add_waiter(int e, std::uint32_t waiter) {
+  bool add_waiter(int e, const Waiter& waiter) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
     const std::uint32_t end = en.head + en.count;
     if (end >= per_) return false;
@@ -55,17 +57,18 @@ class MshrFile {
     const Entry& en = entries_[static_cast<std::size_t>(e)];
     return per_ - (en.head + en.count);
   }
-  /// Parks the waiters first, first + 1, ..., first + n - 1. Precondition: n <= room(e).
-  void add_consecutive_waiters(int e, std::uint32_t first, std::uint32_t n) {
+  /// Parks the waiters make(0), make(1), ..., make(n - 1). Precondition: n <= room(e).
+  template <class Make>
+  void add_waiters(int e, std::uint32_t n, Make&& make) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
     assert(n <= room(e));
-    std::uint32_t* out = &waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count];
-    for (std::uint32_t i = 0; i < n; ++i) out[i] = first + i;
+    Waiter* out = &waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count];
+    for (std::uint32_t i = 0; i < n; ++i) out[i] = make(i);
     en.count += n;
   }
   std::uint32_t waiting(int e) const { return entries_[static_cast<std::size_t>(e)].count; }
   /// Removes and returns the oldest waiter. Precondition: waiting(e) > 0.
-  std::uint32_t pop_waiter(int e) {
+  Waiter pop_waiter(int e) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
     assert(en.count > 0);
     --en.count;
@@ -73,9 +76,9 @@ class MshrFile {
   }
   /// Removes every waiter of entry e and returns them, oldest first; the span stays valid
   /// until the entry gets a waiter again.
-  std::span<const std::uint32_t> take_waiters(int e) {
+  std::span<const Waiter> take_waiters(int e) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
-    const std::span<const std::uint32_t> out(&waiters_[static_cast<std::size_t>(e) * per_ + en.head], en.count);
+    const std::span<const Waiter> out(&waiters_[static_cast<std::size_t>(e) * per_ + en.head], en.count);
     en.head += en.count;
     en.count = 0;
     return out;
@@ -111,7 +114,7 @@ class MshrFile {
   };
   std::uint32_t per_;
   std::vector<Entry> entries_;
-  std::vector<std::uint32_t> waiters_;
+  std::vector<Waiter> waiters_;
   // The free entries as a stack, free_[0 .. free_count_), sized once: push and pop without
   // push_back's capacity check.
   std::vector<int> free_;
@@ -119,5 +122,8 @@ class MshrFile {
   std::uint32_t hash_shift_;  // 64 - log2(bucket count): the hash's top bits pick the bucket
   std::vector<int> buckets_;  // first entry per bucket, -1 when empty
 };
+
+/// The L2's MSHRs: the waiters are L1 indices.
+using MshrFile = BasicMshrFile<std::uint32_t>;
 
 }  // namespace lvbrt::sim

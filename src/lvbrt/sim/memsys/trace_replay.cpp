@@ -121,7 +121,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
-  TimedQueue<std::uint32_t>& q = *responses_[r];
+  TimedQueue<ParkedToken>& q = *responses_[r];
   if (!q.ready(now)) {
     if (!blocked_[r]) issue_run(r, now, l1_[r]->quiet_until(now));
     return;
@@ -134,14 +134,14 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // the histogram takes each stretch of equal latencies as one add (it is a sum).
   Cycle latency = 0;
   std::uint64_t same = 0;
-  const Cycle at = q.take_run(now, [&](std::uint32_t position, Cycle c) {
-    const Cycle l = c - pending_[position].cycle;
+  const Cycle at = q.take_run(now, [&](const ParkedToken& answer, Cycle c) {
+    const Cycle l = c - answer.parked;
     if (l != latency) {
       if (same) latency_.add(latency, same);
       latency = l, same = 0;
     }
     ++same;
-    if (options_.record_entries) record_entry(position, c);
+    if (options_.record_entries) record_entry(answer.token, c);
   });
   latency_.add(latency, same);
   const auto answers = static_cast<std::uint32_t>(at - now);
@@ -179,7 +179,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //    from its ready cycle.
 void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
-  const TimedQueue<std::uint32_t>& q = *responses_[r];
+  const TimedQueue<ParkedToken>& q = *responses_[r];
   const std::uint32_t first = cursor_[r], end = end_[r];
   // Lookups that may still park a token (max_outstanding); outstanding_ never exceeds the limit.
   std::uint32_t room = options_.max_outstanding ? options_.max_outstanding - outstanding_[r] : ~std::uint32_t{0};
@@ -196,7 +196,7 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
     if (options_.record_entries) outcomes_[trace_index_[p]] = res;
   };
   while (pos != end && room != 0) {
-    Pending& e = pending_[pos];
+    const Pending& e = pending_[pos];
     if (e.cycle > at) break;
     // The entry's position is its token: unique while it is in flight.
     const AccessResult res = l1.access(e.addr, pos, at);
@@ -213,7 +213,6 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
       misses += res == AccessResult::kMiss;
       ++parked;
       --room;
-      e.cycle = at;  // the entry is due no more; its cycle field now holds the issue cycle
     }
     ++pos;
     ++at;
@@ -229,13 +228,12 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
           std::min<std::uint64_t>({room, l1.missed_row_room(), end - pos, stop - at}));  // stop > at here
       std::uint32_t n = 0;
       for (; n < most; ++n) {
-        Pending& next = pending_[pos + n];
+        const Pending& next = pending_[pos + n];
         if (next.cycle > at + n || l1.line_of(next.addr) != line) break;
-        next.cycle = at + n;
         looked_up(pos + n, AccessResult::kMergedMiss);
       }
       if (n != 0) {
-        l1.join_missed_row(pos, n);
+        l1.join_missed_row(pos, at, n);
         pos += n, at += n, parked += n, room -= n;
         if (at >= stop) break;
       }

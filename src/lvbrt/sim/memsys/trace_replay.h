@@ -36,8 +36,8 @@ struct ReplayOptions {
 /// (its key in `due_`), lowered when the L2 sends its L1 a fill (on_input), so a tick visits
 /// only the requesters that are due (under `--no-skip`, all of them) and finds them, and the
 /// next due cycle, without a pass over all requesters. An in-flight request's token is its
-/// entry's position in the grouped trace, whose cycle field then holds the issue cycle for
-/// the latency histogram.
+/// entry's position in the grouped trace; its L1 hands it back with the cycle it was parked,
+/// its issue cycle, for the latency histogram.
 class TraceReplay final : public Component {
  public:
   /// Adds itself to the system's engine (after the caches). The trace must outlive it.
@@ -62,7 +62,7 @@ class TraceReplay final : public Component {
 
  private:
   struct Pending {  // one trace entry, in its requester's issue order
-    Cycle cycle;  // not before this cycle; once the entry is parked in a RAB row, its issue cycle
+    Cycle cycle;  // not before this cycle
     std::uint64_t addr;
   };
   void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
@@ -78,7 +78,7 @@ class TraceReplay final : public Component {
   ReplayOptions options_;
   // Per requester (unit index).
   std::vector<L1Cache*> l1_;
-  std::vector<TimedQueue<std::uint32_t>*> responses_;
+  std::vector<TimedQueue<ParkedToken>*> responses_;
   std::vector<TimedQueue<std::uint8_t>*> retries_;
   std::vector<Cycle> hit_latency_;
   std::vector<std::uint32_t> cursor_, end_;  // positions in pending_
