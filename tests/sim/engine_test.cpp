@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <ostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -153,6 +154,52 @@ TEST(Engine, WatchdogAbortsWithAStateDump) {
   Engine e2;
   e2.add(dead);
   EXPECT_THROW(e2.run_until_idle(), SimulationError) << "busy with nothing scheduled is a deadlock";
+}
+
+// Stands in for an owner-ticked L1: counts the ticks it gets (from the engine: none).
+class Owned final : public Component {
+ public:
+  explicit Owned(bool busy) : Component("owned-l1", ClockDomain(1000)), busy_(busy) {}
+  void tick(Cycle) override { ++ticks; }
+  Cycle next_active() const override { return 0; }  // always "due": the engine must still not tick it
+  bool busy() const override { return busy_; }
+  void dump(std::ostream& os) const override { os << "rab rows 1/16"; }
+  int ticks = 0;
+
+ private:
+  bool busy_;
+};
+
+// A passive component (Engine::add_passive) is never ticked by the engine, but its busy
+// flag keeps a run going and the dump lists it: a unit that never ticks its L1 ends in a
+// deadlock error that shows the L1, not in a run that stops early.
+TEST(Engine, PassiveComponentsAreNeverTickedButCountAsBusyAndAreDumped) {
+  for (const bool busy : {false, true}) {
+    SCOPED_TRACE(busy ? "busy" : "idle");
+    TimedQueue<Cycle> q(64, 4);
+    Pulser p(ClockDomain(1000), q);
+    Sink s(ClockDomain(1000), q);
+    Owned owned(busy);
+    Engine e;
+    e.add(p);
+    e.add(s);
+    e.add_passive(owned);
+    if (!busy) {
+      e.run_until_idle();
+    } else {
+      try {
+        e.run_until_idle();
+        FAIL() << "expected a deadlock: the passive component stays busy and nothing is scheduled";
+      } catch (const SimulationError& err) {
+        const std::string what = err.what();
+        EXPECT_NE(what.find("deadlock"), std::string::npos) << what;
+        EXPECT_NE(what.find("[ticked by its owner] owned-l1"), std::string::npos) << what;
+        EXPECT_NE(what.find("rab rows 1/16"), std::string::npos) << what;
+      }
+    }
+    EXPECT_EQ(owned.ticks, 0);
+    EXPECT_EQ(s.got.size(), 40u) << "the engine's own components ran to the end";
+  }
 }
 
 TEST(Stats, CountersAreSharedByNameAndNestInJson) {
