@@ -67,6 +67,7 @@ class Owner final : public Component {
     if (r == AccessResult::kHit) ++answers[static_cast<std::uint32_t>(next_)], answer_cycle[static_cast<std::uint32_t>(next_)] = now;
     ++next_;
   }
+  void on_input(std::uint32_t, Cycle ready) override { wake(ready); }  // the L1's visit requests (ticks_l1)
   Cycle next_active() const override {
     Cycle n = std::min(l1_.responses().next_ready(), l1_.retries().next_ready());
     if (!blocked_ && next_ < script_.size()) n = std::min(n, std::max(script_[next_].first, now_ + 1));

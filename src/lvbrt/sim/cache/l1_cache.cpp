@@ -112,9 +112,7 @@ void L1Cache::start_replay(int row, Cycle first) {
 }
 
 void L1Cache::on_input(std::uint32_t, Cycle ready) {
-  if (!owner_) return;
-  owner_->wake(ready + 1);
-  owner_->on_input(owner_port_, ready + 1);
+  if (owner_) owner_->on_input(owner_port_, ready + 1);
 }
 
 void L1Cache::tick(Cycle now) {

@@ -103,8 +103,9 @@ class L1Cache final : public Component {
   }
 
   /// Makes `owner` (the unit using this cache) responsible for ticking it: a fill pushed
-  /// with ready cycle f then calls owner.on_input(port, f + 1) (and wakes the owner then),
-  /// the first cycle at which the fill's tick can produce anything for the owner. The cache
+  /// with ready cycle f then calls owner.on_input(port, f + 1), the first cycle at which the
+  /// fill's tick can produce anything for the owner, which wakes itself as a ported queue
+  /// consumer does. The cache
   /// must not be added to the engine as well (Engine::add_passive lists it).
   void set_owner(Component& owner, std::uint32_t port) {
     owner_ = &owner, owner_port_ = port;

@@ -95,7 +95,9 @@ void TraceReplay::count_answers(std::uint32_t n) {
   note_progress();
 }
 
+// Requester `requester`'s L1 got a fill and asks for a visit at `ready` (L1Cache::set_owner).
 void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
+  wake(ready);
   if (ready < due_.key(requester)) {
     due_.set(requester, ready);
     // A key after the earliest one leaves the earliest key's slots (due()) as they are.
