@@ -54,7 +54,7 @@ std::vector<bool> run_tags(TagArray& t, const std::vector<std::uint64_t>& lines)
   std::vector<bool> hits;
   for (std::uint64_t l : lines) {
     const bool h = t.access(l);
-    if (!h) t.fill(l);
+    if (!h) t.install_absent(l);
     hits.push_back(h);
   }
   return hits;

@@ -1,15 +1,14 @@
 // The L2's shortcuts. Its wakes (a blocked L2 is not woken by L1 requests; a request or a
 // completion wakes it only as a new queue head) must give the per-cycle result: runs that
 // keep the L2 blocked most of the time (few MSHRs, one L1 per entry, a small footprint for
-// hits and merges) are compared in full with `--no-skip`. Its install of a returning line
-// must choose fill()'s victims.
+// hits and merges) are compared in full with `--no-skip`. (Its install of a returning line,
+// TagArray::install_absent, is checked against an independent LRU model in cache_lru_test.)
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <vector>
 
-#include "lvbrt/sim/cache/tag_array.h"
 #include "lvbrt/sim/memsys/trace_replay.h"
 
 namespace lvbrt::sim {
@@ -42,25 +41,6 @@ TEST(L2Blocking, FewMshrsGiveTheSameResultsWithNoSkip) {
     EXPECT_EQ(skip.stats, every_cycle.stats);
     EXPECT_EQ(skip.result.end_ps, every_cycle.result.end_ps);
     EXPECT_GT(skip.stats["l2"]["trv"]["stalls"].get<std::uint64_t>(), 0u) << "the L2 must block in this run";
-  }
-}
-
-// The L2 installs a returning line with install_absent (it is never in the tags then): the
-// same victims and LRU state as fill(), checked on a mix of hits and installs of absent lines.
-TEST(TagArrayInstall, InstallAbsentChoosesTheVictimsFillChooses) {
-  TagArray filled(4, 3), installed(4, 3);
-  std::uint64_t x = 7;
-  for (int step = 0; step < 5000; ++step) {
-    x = x * 6364136223846793005ull + 1442695040888963407ull;
-    const std::uint64_t line = (x >> 33) % 40;
-    if (filled.access(line)) {
-      EXPECT_TRUE(installed.access(line));
-      continue;
-    }
-    EXPECT_FALSE(installed.access(line));
-    filled.fill(line);
-    installed.install_absent(line);
-    for (std::uint64_t l = 0; l < 40; ++l) ASSERT_EQ(filled.contains(l), installed.contains(l)) << "step " << step;
   }
 }
 

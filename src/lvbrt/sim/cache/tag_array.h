@@ -4,7 +4,6 @@
 
 #include <cassert>
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 namespace lvbrt::sim {
@@ -26,28 +25,9 @@ class TagArray {
   }
   /// Looks a line up without touching the LRU order.
   bool contains(std::uint64_t line) const;
-  /// Installs a line as most recently used (replacing the least recently used way, invalid
-  /// ways first); returns the evicted line, if a valid one was replaced. A line already
-  /// present is only made most recently used. Inline: it is on every fill of both levels.
-  std::optional<std::uint64_t> fill(std::uint64_t line) {
-    Way* const set = set_of(line);
-    Way* victim = set;
-    for (Way* w = set; w != set + ways_; ++w) {
-      if (w->tag == line) {
-        w->stamp = ++clock_;
-        return std::nullopt;
-      }
-      // Invalid ways have stamp 0, so they are taken before any used way.
-      if (w->stamp < victim->stamp) victim = w;
-    }
-    const std::uint64_t old = victim->tag;
-    *victim = {line, ++clock_};
-    if (old == kInvalid) return std::nullopt;
-    return old;
-  }
-
-  /// fill() for a line known to be absent (a cache filling the line it missed, which nothing
-  /// else installs meanwhile): the same victim and state, without looking for the line.
+  /// Installs a line known to be absent (a cache filling the line it missed, which nothing
+  /// else installs meanwhile) as most recently used, in the least recently used way (invalid
+  /// ways first: their stamp is 0). Inline: it is on every fill of both levels.
   void install_absent(std::uint64_t line) {
     assert(!contains(line));
     Way* const set = set_of(line);
