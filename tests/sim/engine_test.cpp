@@ -136,20 +136,26 @@ class Stuck final : public Component {
   Cycle now_ = 0;
 };
 
+// The message of the SimulationError that running `e` must throw ("" and a failure if none).
+std::string simulation_error(Engine& e) {
+  try {
+    e.run_until_idle();
+  } catch (const SimulationError& err) {
+    return err.what();
+  }
+  ADD_FAILURE() << "expected a SimulationError";
+  return {};
+}
+
 TEST(Engine, WatchdogAbortsWithAStateDump) {
   Stuck spin(true);
   Engine e(EngineOptions{true, 5000 * 1000});
   e.add(spin);
-  try {
-    e.run_until_idle();
-    FAIL() << "expected the watchdog";
-  } catch (const SimulationError& err) {
-    const std::string what = err.what();
-    EXPECT_NE(what.find("watchdog"), std::string::npos) << what;
-    EXPECT_NE(what.find("stuck-unit"), std::string::npos) << what;
-    EXPECT_NE(what.find("holding 1 request forever"), std::string::npos) << what;
-    EXPECT_LE(e.now(), Ps{5002 * 1000});
-  }
+  const std::string what = simulation_error(e);
+  EXPECT_NE(what.find("watchdog"), std::string::npos) << what;
+  EXPECT_NE(what.find("stuck-unit"), std::string::npos) << what;
+  EXPECT_NE(what.find("holding 1 request forever"), std::string::npos) << what;
+  EXPECT_LE(e.now(), Ps{5002 * 1000});
   Stuck dead(false);
   Engine e2;
   e2.add(dead);
@@ -186,16 +192,11 @@ TEST(Engine, PassiveComponentsAreNeverTickedButCountAsBusyAndAreDumped) {
     e.add_passive(owned);
     if (!busy) {
       e.run_until_idle();
-    } else {
-      try {
-        e.run_until_idle();
-        FAIL() << "expected a deadlock: the passive component stays busy and nothing is scheduled";
-      } catch (const SimulationError& err) {
-        const std::string what = err.what();
-        EXPECT_NE(what.find("deadlock"), std::string::npos) << what;
-        EXPECT_NE(what.find("[ticked by its owner] owned-l1"), std::string::npos) << what;
-        EXPECT_NE(what.find("rab rows 1/16"), std::string::npos) << what;
-      }
+    } else {  // a deadlock: the passive component stays busy and nothing is scheduled
+      const std::string what = simulation_error(e);
+      EXPECT_NE(what.find("deadlock"), std::string::npos) << what;
+      EXPECT_NE(what.find("[ticked by its owner] owned-l1"), std::string::npos) << what;
+      EXPECT_NE(what.find("rab rows 1/16"), std::string::npos) << what;
     }
     EXPECT_EQ(owned.ticks, 0);
     EXPECT_EQ(s.got.size(), 40u) << "the engine's own components ran to the end";
