@@ -50,5 +50,20 @@ TEST(MshrFile, ConsecutiveWaitersAreParkedInOrderAndCountAgainstTheRoom) {
   EXPECT_EQ(file.room(e), 2u) << "taken waiters do not free their slots until the entry is released";
 }
 
+TEST(MshrFile, AllocatingWithAWaiterEqualsAllocateThenAddWaiter) {
+  MshrFile file(2, 3);
+  const int e = file.allocate(9, 5u);
+  ASSERT_GE(e, 0);
+  EXPECT_EQ(file.find(9), e);
+  EXPECT_EQ(file.waiting(e), 1u);
+  EXPECT_EQ(file.room(e), 2u);
+  ASSERT_TRUE(file.add_waiter(e, 6));
+  EXPECT_EQ(file.pop_waiter(e), 5u);
+  EXPECT_EQ(file.pop_waiter(e), 6u);
+  ASSERT_GE(file.allocate(10), 0);
+  EXPECT_LT(file.allocate(11, 7u), 0) << "no free entry";
+  EXPECT_LT(file.find(11), 0);
+}
+
 }  // namespace
 }  // namespace lvbrt::sim

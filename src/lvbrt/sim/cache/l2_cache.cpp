@@ -14,7 +14,7 @@ L2Cache::L2Cache(std::string name, ClockDomain clock, const L2Config& config, Ca
       config_(config),
       c_(counters),
       memory_(memory),
-      client_(memory.add_client(*this)),
+      read_{0, 0, config.geometry.line_bytes, false, memory.add_client(*this)},
       response_delay_(config.geometry.hit_latency + hop_latency),
       tags_(config.geometry.sets(), config.geometry.ways),
       mshr_(config.mshrs, config.mshr_merge),
@@ -65,6 +65,16 @@ void L2Cache::on_space(Ps t) {
   wake(clock().cycle_after(t));
 }
 
+// A miss of a line in neither the tags nor the MSHRs: a new MSHR with the L1 as its first
+// waiter, whose read leaves after the lookup; false when every MSHR is in use.
+inline bool L2Cache::allocate_miss(std::size_t l1, std::uint64_t line, Cycle now) {
+  const int e = mshr_.allocate(line, static_cast<std::uint32_t>(l1));
+  if (e < 0) return false;
+  ++*c_.accesses, ++*c_.misses;
+  to_memory_.push(now, static_cast<std::uint32_t>(e));
+  return true;
+}
+
 // One lookup. Hits and fills both answer after response_delay_, so each L1's fill queue
 // receives entries in cycle order. Inlined into its one caller, tick().
 inline bool L2Cache::lookup(std::size_t l1, std::uint64_t line, Cycle now) {
@@ -73,12 +83,8 @@ inline bool L2Cache::lookup(std::size_t l1, std::uint64_t line, Cycle now) {
   // lookup of the line allocates one. A tag miss does not touch the LRU order, so its lookup
   // can go straight to the allocation.
   if (line == refused_line_) {
-    const int e = mshr_.allocate(line);
-    if (e < 0) return false;
+    if (!allocate_miss(l1, line, now)) return false;
     refused_line_ = kNoLine;
-    mshr_.add_waiter(e, static_cast<std::uint32_t>(l1));
-    ++*c_.accesses, ++*c_.misses;
-    to_memory_.push(now, static_cast<std::uint32_t>(e));
     return true;
   }
   if (tags_.access(line)) {
@@ -91,14 +97,10 @@ inline bool L2Cache::lookup(std::size_t l1, std::uint64_t line, Cycle now) {
     ++*c_.accesses, ++*c_.merged_misses;
     return true;
   }
-  const int e = mshr_.allocate(line);
-  if (e < 0) {
+  if (!allocate_miss(l1, line, now)) {
     refused_line_ = line;
     return false;
   }
-  mshr_.add_waiter(e, static_cast<std::uint32_t>(l1));
-  ++*c_.accesses, ++*c_.misses;
-  to_memory_.push(now, static_cast<std::uint32_t>(e));
   return true;
 }
 
@@ -122,12 +124,13 @@ void L2Cache::tick(Cycle now) {
   // Step 2: reads whose lookup finished go to memory in order while it accepts them.
   while (!waiting_memory_ && to_memory_.ready(now)) {
     const std::uint32_t e = to_memory_.front();
-    const std::uint64_t addr = mshr_.line(static_cast<int>(e)) * config_.geometry.line_bytes;
-    if (!memory_.can_accept(addr, client_)) {
+    read_.addr = mshr_.line(static_cast<int>(e)) * config_.geometry.line_bytes;
+    if (!memory_.can_accept(read_.addr, read_.client)) {
       waiting_memory_ = true;
       break;
     }
-    memory_.enqueue({e, addr, config_.geometry.line_bytes, false, client_}, clock().ps(now));
+    read_.id = e;
+    memory_.enqueue(read_, clock().ps(now));
     to_memory_.pop();
   }
   // Step 3: one request per bank, L1s round-robin from rr_. Full MSHRs block all lookups

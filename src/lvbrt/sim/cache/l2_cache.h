@@ -46,11 +46,14 @@ class L2Cache final : public Component, public MemoryClient {
 
  private:
   bool lookup(std::size_t l1, std::uint64_t line, Cycle now);  // false: refused (MSHRs full)
+  bool allocate_miss(std::size_t l1, std::uint64_t line, Cycle now);  // false: no free MSHR
 
   L2Config config_;
   CacheCounters c_;
   MemoryPort& memory_;
-  std::uint16_t client_;
+  // The read of one line as this client, kept whole: a read to memory sets only its id and
+  // address.
+  MemRequest read_;
   Cycle response_delay_;  // hit_latency + hop: every answer to an L1 takes this long
   TagArray tags_;
   MshrFile mshr_;
