@@ -140,9 +140,7 @@ void L2Cache::tick(Cycle now) {
   const std::uint32_t bank_mask = config_.geometry.banks - 1;
   std::uint64_t banks_used = 0;
   std::size_t first = n;
-  for (std::size_t k = 0; k < n; ++k) {
-    std::size_t i = rr_ + k;
-    if (i >= n) i -= n;
+  for (std::size_t k = 0, i = rr_; k < n; ++k, i = i + 1 == n ? 0 : i + 1) {
     if (request_ready_[i] > now) continue;
     const std::uint64_t line = request_line_[i];
     const std::uint64_t bank_bit = std::uint64_t{1} << (line & bank_mask);
