@@ -156,8 +156,12 @@ void L2Cache::tick(Cycle now) {
     }
     TimedQueue<std::uint64_t>& q = l1s_[i]->requests();
     q.pop();
-    request_ready_[i] = q.next_ready();
-    if (!q.empty()) request_line_[i] = q.front();
+    if (q.empty()) {
+      request_ready_[i] = kNever;
+    } else {
+      request_ready_[i] = q.next_ready();
+      request_line_[i] = q.front();
+    }
     banks_used |= bank_bit;
     if (first == n) first = i;
   }
