@@ -15,12 +15,14 @@ class TagArray {
 
   /// Looks a line up; a hit makes it the most recently used.
   bool access(std::uint64_t line) {
-    Way* const set = set_of(line);
-    for (Way* w = set; w != set + ways_; ++w)
+    Way* w = set_of(line);
+    Way* const end = w + ways_;
+    do  // a set has at least one way
       if (w->tag == line) {
         w->stamp = ++clock_;
         return true;
       }
+    while (++w != end);
     return false;
   }
   /// Looks a line up without touching the LRU order.
