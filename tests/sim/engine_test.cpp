@@ -43,9 +43,11 @@ TEST(TimedQueue, EntryPushedAtTIsVisibleAtTPlusDelayAndCapacityIsBounded) {
   }
 }
 
-// take_run pops what a consumer taking one entry per cycle takes without a gap: the head if
-// it is ready, then each entry that is ready by its turn; it stops at the first one that is not
-// (here the 4th, ready at 20 while its turn is 13) and leaves it queued, with the ring wrapped.
+// take_run pops what a consumer busy for f's answer with each entry takes without a gap: the
+// head if it is ready, then each entry that is ready by its turn; it stops at the first one
+// that is not (here the 4th, ready at 20 while its turn is 13) and leaves it queued, with the
+// ring wrapped. An entry taking several cycles moves the next one's turn as far: entry 2
+// (3 cycles from 11) makes entry 3's turn 14.
 TEST(TimedQueue, TakeRunPopsTheEntriesReadyByTheirTurn) {
   TimedQueue<int> q(4, 1);
   q.push_ready(1, 0);
@@ -55,7 +57,10 @@ TEST(TimedQueue, TakeRunPopsTheEntriesReadyByTheirTurn) {
   q.push_ready(12, 3);
   q.push_ready(20, 4);
   std::vector<std::pair<int, Cycle>> taken;
-  const auto take = [&](int v, Cycle c) { taken.push_back({v, c}); };
+  const auto take = [&](int v, Cycle c) {
+    taken.push_back({v, c});
+    return Cycle{1};
+  };
   EXPECT_EQ(q.take_run(9, take), 9u);  // head not ready: nothing taken
   EXPECT_TRUE(taken.empty());
   EXPECT_EQ(q.take_run(10, take), 13u);
@@ -63,6 +68,20 @@ TEST(TimedQueue, TakeRunPopsTheEntriesReadyByTheirTurn) {
   ASSERT_EQ(q.size(), 1u);
   EXPECT_EQ(q.front(), 4);
   EXPECT_EQ(q.next_ready(), 20u);
+
+  TimedQueue<int> runs(4, 1);
+  runs.push_ready(10, 1);
+  runs.push_ready(10, 3);
+  runs.push_ready(14, 1);
+  runs.push_ready(16, 1);
+  taken.clear();
+  const auto take_cycles = [&](int v, Cycle c) {
+    taken.push_back({v, c});
+    return static_cast<Cycle>(v);
+  };
+  EXPECT_EQ(runs.take_run(10, take_cycles), 15u);
+  EXPECT_EQ(taken, (std::vector<std::pair<int, Cycle>>{{1, 10}, {3, 11}, {1, 14}}));
+  EXPECT_EQ(runs.next_ready(), 16u) << "ready one cycle after the run's end: left queued";
 }
 
 // Counts down bursts of work separated by idle gaps; forwards tokens to a sink through a

@@ -36,18 +36,27 @@ TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
   }
 }
 
-TEST(MshrFile, ConsecutiveWaitersAreParkedInOrderAndCountAgainstTheRoom) {
-  MshrFile file(2, 6);
+// Waiters come back oldest first; the newest one can be changed in place; an entry parks at
+// most waiters_per_entry, counting the ones taken until it is released.
+TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
+  MshrFile file(2, 4);
   const int e = file.allocate(7);
   ASSERT_TRUE(file.add_waiter(e, 100));
-  EXPECT_EQ(file.room(e), 5u);
-  file.add_waiters(e, 3, [](std::uint32_t i) { return 40 + i; });
-  EXPECT_EQ(file.room(e), 2u);
-  EXPECT_EQ(file.waiting(e), 4u);
+  ASSERT_TRUE(file.add_waiter(e, 40));
+  file.newest_waiter(e) = 41;
+  ASSERT_TRUE(file.add_waiter(e, 42));
+  EXPECT_EQ(file.waiting(e), 3u);
   EXPECT_EQ(file.pop_waiter(e), 100u);
   const auto rest = file.take_waiters(e);
-  EXPECT_EQ(std::vector<std::uint32_t>(rest.begin(), rest.end()), (std::vector<std::uint32_t>{40, 41, 42}));
-  EXPECT_EQ(file.room(e), 2u) << "taken waiters do not free their slots until the entry is released";
+  EXPECT_EQ(std::vector<std::uint32_t>(rest.begin(), rest.end()), (std::vector<std::uint32_t>{41, 42}));
+  EXPECT_EQ(file.waiting(e), 0u);
+  EXPECT_TRUE(file.add_waiter(e, 43));
+  EXPECT_FALSE(file.add_waiter(e, 44)) << "taken waiters do not free their slots until the entry is released";
+  file.release(e);
+  const int again = file.allocate(8);
+  ASSERT_GE(again, 0);
+  for (std::uint32_t w = 0; w < 4; ++w) EXPECT_TRUE(file.add_waiter(again, w));
+  EXPECT_FALSE(file.add_waiter(again, 4));
 }
 
 }  // namespace

@@ -51,9 +51,12 @@ class Owner final : public Component {
     now_ = now;
     if (ticks_l1_) l1_.catch_up(now);
     while (l1_.retries().ready(now)) l1_.retries().pop(), blocked_ = false, ++retries;
+    // One answer per cycle: the head run's tokens in the cycles after it was taken.
     auto& q = l1_.responses();
-    if (q.ready(now)) {
-      const std::uint32_t t = q.pop().token;
+    if (run_.count == 0 && q.ready(now)) run_ = q.pop();
+    if (run_.count != 0) {
+      const std::uint32_t t = run_.token++;
+      --run_.count;
       ++answers[t], answer_cycle[t] = now;
       return;
     }
@@ -69,6 +72,7 @@ class Owner final : public Component {
   }
   void on_input(std::uint32_t, Cycle ready) override { wake(ready); }  // the L1's visit requests (ticks_l1)
   Cycle next_active() const override {
+    if (run_.count != 0) return now_ + 1;
     Cycle n = std::min(l1_.responses().next_ready(), l1_.retries().next_ready());
     if (!blocked_ && next_ < script_.size()) n = std::min(n, std::max(script_[next_].first, now_ + 1));
     return ticks_l1_ ? std::min(n, l1_.owner_visit()) : n;
@@ -84,6 +88,7 @@ class Owner final : public Component {
   L1Cache& l1_;
   std::vector<std::pair<Cycle, std::uint64_t>> script_;
   std::size_t next_ = 0;
+  ParkedRun run_{0, 0, 0};  // the run being answered; count: its tokens left
   bool blocked_ = false;
   Cycle now_ = 0;
   bool ticks_l1_;
@@ -192,15 +197,14 @@ TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
     l1->fills().push_ready(30, line);
     l1->tick(30);
   }
-  ASSERT_EQ(single.responses().size(), per_row);
-  ASSERT_EQ(joined.responses().size(), per_row);
-  for (std::uint32_t t = 0; t < per_row; ++t) {
-    EXPECT_EQ(single.responses().next_ready(), joined.responses().next_ready());
-    const ParkedToken a = single.responses().pop(), b = joined.responses().pop();
-    EXPECT_EQ(a.token, t);
-    EXPECT_EQ(b.token, t);
-    EXPECT_EQ(a.parked, t) << "token t looked up in cycle t";
-    EXPECT_EQ(b.parked, t);
+  // Tokens 0 .. per_row - 1, looked up in cycles 0 .., are one run in both.
+  for (L1Cache* l1 : {&single, &joined}) {
+    ASSERT_EQ(l1->responses().size(), 1u);
+    EXPECT_EQ(l1->responses().next_ready(), 31u);
+    const ParkedRun run = l1->responses().pop();
+    EXPECT_EQ(run.token, 0u);
+    EXPECT_EQ(run.count, per_row);
+    EXPECT_EQ(run.parked, 0u);
   }
 }
 

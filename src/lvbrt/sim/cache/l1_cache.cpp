@@ -33,6 +33,8 @@ L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, Ca
       line_shift_(log2u(config.geometry.line_bytes)),
       tags_(config.geometry.sets(), config.geometry.ways),
       rab_(config.rab_rows, config.rays_per_row),
+      row_parked_(config.rab_rows, 0),
+      rays_per_row_(config.rays_per_row),
       requests_(config.rab_rows, hop_latency),
       fills_(config.rab_rows, 1),
       responses_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1),
@@ -47,7 +49,8 @@ inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t toke
     return stall(now);
   }
   refused_line_ = kNoLine;
-  rab_.add_waiter(row, {token, now});
+  row_parked_[static_cast<std::size_t>(row)] = 0;
+  park(row, token, now, 1);
   ++*c_.accesses, ++*c_.misses;
   requests_.push(now, line);
   waiting_line_ = line, waiting_row_ = row;
@@ -70,18 +73,21 @@ AccessResult L1Cache::look_up(std::uint64_t line, std::uint32_t token, Cycle now
   }
   int row = rab_.find(line);
   if (row >= 0) {
-    if (rab_.add_waiter(row, {token, now})) {
-      ++*c_.accesses, ++*c_.merged_misses;
-      // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
-      // is replayed right after the row's last queued one, which moves the row's end.
-      if (row == replaying_) {
-        ++replay_end_;
-        responses_.push_ready(replay_end_ + 1, rab_.pop_waiter(row));
-        ++*c_.replays;
-      }
-      return AccessResult::kMergedMiss;
+    // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
+    // is replayed right after the row's last queued one, which moves the row's end. Its
+    // waiters were all queued when it started, so it parks none.
+    if (row == replaying_) {
+      std::uint32_t& parked = row_parked_[static_cast<std::size_t>(row)];
+      if (parked == rays_per_row_) return stall(now);
+      ++parked;
+      ++replay_end_;
+      responses_.push_ready(replay_end_ + 1, {token, 1, now});
+      ++*c_.replays;
+    } else if (!park(row, token, now, 1)) {
+      return stall(now);
     }
-    return stall(now);
+    ++*c_.accesses, ++*c_.merged_misses;
+    return AccessResult::kMergedMiss;
   }
   return allocate_row(line, token, now);
 }
@@ -103,9 +109,13 @@ void L1Cache::notify_retry(Cycle now) {
 // are queued now with the cycles the per-cycle replay would give them.
 void L1Cache::start_replay(int row, Cycle first) {
   replaying_ = row;
-  const std::uint32_t n = rab_.waiting(row);
-  assert(n > 0 && responses_.size() + n <= responses_.capacity());
-  responses_.push_consecutive(first + 1, rab_.take_waiters(row));
+  assert(rab_.waiting(row) > 0 && responses_.size() + rab_.waiting(row) <= responses_.capacity());
+  Cycle ready = first + 1;
+  for (const ParkedRun& run : rab_.take_waiters(row)) {
+    responses_.push_ready(ready, run);
+    ready += run.count;
+  }
+  const auto n = static_cast<std::uint32_t>(ready - (first + 1));
   *c_.replays += n;
   replay_end_ = first + n - 1;
   note_progress();

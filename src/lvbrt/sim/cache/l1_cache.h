@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <iosfwd>
+#include <vector>
 
 #include "lvbrt/sim/cache/cache_config.h"
 #include "lvbrt/sim/cache/cache_stats.h"
@@ -34,10 +35,15 @@ namespace lvbrt::sim {
 enum class AccessResult : std::uint8_t { kHit, kMiss, kMergedMiss, kStall };
 const char* access_result_name(AccessResult r);
 
-/// A parked requester as the L1 hands it back: the owner's token and the cycle of the lookup
-/// that parked it (the owner's latency needs it, and the L1 has it at hand).
-struct ParkedToken {
+/// Parked requesters as the L1 hands them back: the owner's tokens token, token + 1, ...,
+/// token + count - 1, parked by lookups in the cycles parked, parked + 1, ... (the owner's
+/// latency needs the cycle, and the L1 has it at hand). A unit's lookups of one line in
+/// consecutive cycles with consecutive tokens, the common case of a row's requesters, are
+/// one run, so parking, replaying and answering them costs one step per run, not per
+/// requester.
+struct ParkedRun {
   std::uint32_t token;
+  std::uint32_t count;
   Cycle parked;
 };
 
@@ -48,13 +54,13 @@ class L1Cache final : public Component {
 
   /// One lookup by the owning unit in cycle `now` (at most one per cycle). A hit's data is
   /// ready at now + hit_latency; Miss and MergedMiss park `token`, which comes back on
-  /// responses() (with now) when the line arrives; Stall changes nothing except the stall counters and
+  /// responses() (in a run, with now) when the line arrives; Stall changes nothing except the stall counters and
   /// promises a notice on retries() once a retry may succeed.
   AccessResult access(std::uint64_t addr, std::uint32_t token, Cycle now) {
     const std::uint64_t line = addr >> line_shift_;
     // Most lookups join the row missed last (see waiting_line_); that case is inlined into
     // the owner's loop, everything else (including a full waiting row) is look_up's.
-    if (line == waiting_line_ && rab_.add_waiter(waiting_row_, {token, now})) {
+    if (line == waiting_line_ && park(waiting_row_, token, now, 1)) {
       ++*c_.accesses, ++*c_.merged_misses;
       return AccessResult::kMergedMiss;
     }
@@ -65,14 +71,14 @@ class L1Cache final : public Component {
   std::uint64_t line_of(std::uint64_t addr) const { return addr >> line_shift_; }
   /// Right after access() returned Miss, until this cache's next tick: how many lookups of
   /// that line would still join its row (MergedMiss) before one would Stall.
-  std::uint32_t missed_row_room() const { return rab_.room(waiting_row_); }
+  std::uint32_t missed_row_room() const { return rays_per_row_ - row_parked_[static_cast<std::size_t>(waiting_row_)]; }
   /// Right after access() returned Miss, until this cache's next tick: the owner's next
   /// `count` lookups, all of that line, with the tokens first_token, first_token + 1, ... in
   /// the cycles first_cycle, first_cycle + 1, ... (count <= missed_row_room()). Each joins the
   /// row, exactly as `count` calls of access() would (MergedMiss, access() merging into the
   /// row missed last), in one call.
   void join_missed_row(std::uint32_t first_token, Cycle first_cycle, std::uint32_t count) {
-    rab_.add_waiters(waiting_row_, count, [&](std::uint32_t i) { return ParkedToken{first_token + i, first_cycle + i}; });
+    park(waiting_row_, first_token, first_cycle, count);
     *c_.accesses += count, *c_.merged_misses += count;
   }
 
@@ -81,9 +87,10 @@ class L1Cache final : public Component {
   const TimedQueue<std::uint64_t>& requests() const { return requests_; }
   /// Lines delivered by the L2; this cache is their consumer.
   TimedQueue<std::uint64_t>& fills() { return fills_; }
-  /// Replayed tokens for the owner, one visible per cycle; set the owner with set_consumer().
-  TimedQueue<ParkedToken>& responses() { return responses_; }
-  const TimedQueue<ParkedToken>& responses() const { return responses_; }
+  /// Replayed tokens for the owner, one per cycle: a run's tokens are ready one cycle apart
+  /// from the run's ready cycle, each run starting after the one before it has ended.
+  TimedQueue<ParkedRun>& responses() { return responses_; }
+  const TimedQueue<ParkedRun>& responses() const { return responses_; }
   /// Retry notices after a Stall (the value means nothing); a notice costs the owner no cycle.
   /// Separate from responses() because a started row's tokens are queued ahead of time.
   TimedQueue<std::uint8_t>& retries() { return retries_; }
@@ -153,15 +160,20 @@ class L1Cache final : public Component {
   AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
   void notify_retry(Cycle now);
   void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
+  bool park(int row, std::uint32_t token, Cycle now, std::uint32_t count);  // tokens token.. in cycles now..; false when they do not fit
   Cycle next_tick() const { return std::max(next_active(), after_last_tick_); }  // as the engine would give it
 
   L1Config config_;
   CacheCounters c_;
   std::uint32_t line_shift_;
   TagArray tags_;
-  BasicMshrFile<ParkedToken> rab_;
+  // The rows' waiters are runs; how many requesters each row has parked since it was allocated,
+  // the number rays_per_row bounds, is kept beside them.
+  BasicMshrFile<ParkedRun> rab_;
+  std::vector<std::uint32_t> row_parked_;
+  std::uint32_t rays_per_row_;
   TimedQueue<std::uint64_t> requests_, fills_;
-  TimedQueue<ParkedToken> responses_;
+  TimedQueue<ParkedRun> responses_;
   TimedQueue<std::uint8_t> retries_;
   std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
   int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_
@@ -181,5 +193,23 @@ class L1Cache final : public Component {
   // (kNoLine otherwise): its retry skips the tags and the RAB index.
   std::uint64_t refused_line_ = kNoLine;
 };
+
+// Inline: access() and join_missed_row() park in the owner's lookup loop. A row's requesters
+// stay in parking order whether they extend its newest run or start a new one.
+inline bool L1Cache::park(int row, std::uint32_t token, Cycle now, std::uint32_t count) {
+  std::uint32_t& parked = row_parked_[static_cast<std::size_t>(row)];
+  if (parked + count > rays_per_row_) return false;
+  parked += count;
+  if (rab_.waiting(row) != 0) {
+    ParkedRun& newest = rab_.newest_waiter(row);
+    if (newest.token + newest.count == token && newest.parked + newest.count == now) {
+      newest.count += count;
+      return true;
+    }
+  }
+  // A row holds rays_per_row waiters and every run at least one requester: there is room.
+  rab_.add_waiter(row, {token, count, now});
+  return true;
+}
 
 }  // namespace lvbrt::sim

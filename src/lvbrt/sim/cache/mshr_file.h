@@ -6,7 +6,7 @@
 // one entry long), so a lookup costs the same for 16 RAB rows and 64 L2 MSHRs, and a release
 // only unlinks its entry (an open-addressing index had to shift the rest of the probe run
 // back, the costliest part of every fill). The waiter type is the user's: L1 indices for the
-// L2 (MshrFile), a token with its park cycle for the RAB.
+// L2 (MshrFile), runs of tokens with their park cycles for the RAB.
 
 #include <cassert>
 #include <cstdint>
@@ -52,19 +52,12 @@ class BasicMshrFile {
     ++en.count;
     return true;
   }
-  /// How many more waiters entry e can park.
-  std::uint32_t room(int e) const {
-    const Entry& en = entries_[static_cast<std::size_t>(e)];
-    return per_ - (en.head + en.count);
-  }
-  /// Parks the waiters make(0), make(1), ..., make(n - 1). Precondition: n <= room(e).
-  template <class Make>
-  void add_waiters(int e, std::uint32_t n, Make&& make) {
+  /// The waiter parked last, to update in place (the RAB extends its newest run). Precondition:
+  /// waiting(e) > 0.
+  Waiter& newest_waiter(int e) {
     Entry& en = entries_[static_cast<std::size_t>(e)];
-    assert(n <= room(e));
-    Waiter* out = &waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count];
-    for (std::uint32_t i = 0; i < n; ++i) out[i] = make(i);
-    en.count += n;
+    assert(en.count > 0);
+    return waiters_[static_cast<std::size_t>(e) * per_ + en.head + en.count - 1];
   }
   std::uint32_t waiting(int e) const { return entries_[static_cast<std::size_t>(e)].count; }
   /// Removes and returns the oldest waiter. Precondition: waiting(e) > 0.

@@ -5,7 +5,6 @@
 
 #include <cassert>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "lvbrt/sim/core/component.h"
@@ -54,27 +53,6 @@ class TimedQueue {
     notify(ready);
   }
 
-  /// Pushes `values` ready one cycle apart from first_ready (>= the last entry's ready cycle).
-  /// The consumer is told once, of first_ready: a wake keeps the earliest cycle it is given,
-  /// and on_input learns of the earliest entry, the one that matters to a consumer which
-  /// pops in order.
-  /// Precondition: size() + values.size() <= capacity().
-  void push_consecutive(Cycle first_ready, std::span<const T> values) {
-    if (values.empty()) return;
-    assert(size_ + values.size() <= slots_.size());
-    assert(size_ == 0 || first_ready >= back_ready_);
-    std::size_t tail = head_ + size_;
-    if (tail >= slots_.size()) tail -= slots_.size();
-    Cycle ready = first_ready;
-    for (const T& v : values) {
-      slots_[tail] = {ready++, v};
-      if (++tail == slots_.size()) tail = 0;
-    }
-    size_ += values.size();
-    back_ready_ = ready - 1;
-    notify(first_ready);
-  }
-
   /// True when the head entry is visible at cycle now.
   bool ready(Cycle now) const { return size_ != 0 && slots_[head_].ready <= now; }
   /// Ready cycle of the head entry, kNever when empty.
@@ -84,19 +62,19 @@ class TimedQueue {
     assert(size_);
     return slots_[head_].value;
   }
-  /// Pops what a consumer taking one entry per cycle from cycle `at` takes without a gap: the
-  /// head if it is ready at `at`, then each next entry if it is ready by its turn (at + 1, at
-  /// + 2, ...). Calls f(value, cycle) for each, in order, and returns the cycle after the
-  /// last one (`at` when the head is not ready). f must not push to or pop this queue; the
-  /// loop keeps the ring's position in locals, which the stores f makes cannot alias.
+  /// Pops what a consumer busy for f(value, cycle) >= 1 cycles with each entry takes without a
+  /// gap from cycle `at`: the head if it is ready at `at`, then each next entry if it is
+  /// ready by its turn (the cycle the one before it ends). Calls f(value, cycle) for each, in
+  /// order, and returns the cycle after the last one's (`at` when the head is not ready). f
+  /// must not push to or pop this queue; the loop keeps the ring's position in locals, which
+  /// the stores f makes cannot alias.
   template <class F>
   Cycle take_run(Cycle at, F&& f) {
     const Slot* slots = slots_.data();
     const std::size_t capacity = slots_.size();
     std::size_t head = head_, size = size_;
     while (size != 0 && slots[head].ready <= at) {
-      f(slots[head].value, at);
-      ++at;
+      at += f(slots[head].value, at);
       --size;
       if (++head == capacity) head = 0;
     }

@@ -123,7 +123,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
-  TimedQueue<ParkedToken>& q = *responses_[r];
+  TimedQueue<ParkedRun>& q = *responses_[r];
   if (!q.ready(now)) {
     if (!blocked_[r]) issue_run(r, now, l1_[r]->quiet_until(now));
     return;
@@ -132,18 +132,21 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // that are ready by their turn (a replayed row: one cycle apart) are answered in the
   // following cycles whatever else happens; take that whole run now, each at its own cycle.
   // A token queued later lands behind the run, so nothing can overtake it.
-  // A row's answers usually share one latency (issued and answered in consecutive cycles):
-  // the histogram takes each stretch of equal latencies as one add (it is a sum).
+  // A run's requesters were parked in consecutive cycles and are answered in consecutive
+  // cycles, so they share one latency; so do a row's runs, usually: the histogram takes each
+  // stretch of equal latencies as one add (it is a sum).
   Cycle latency = 0;
   std::uint64_t same = 0;
-  const Cycle at = q.take_run(now, [&](const ParkedToken& answer, Cycle c) {
-    const Cycle l = c - answer.parked;
+  const Cycle at = q.take_run(now, [&](const ParkedRun& run, Cycle c) {
+    const Cycle l = c - run.parked;
     if (l != latency) {
       if (same) latency_.add(latency, same);
       latency = l, same = 0;
     }
-    ++same;
-    if (options_.record_entries) record_entry(answer.token, c);
+    same += run.count;
+    if (options_.record_entries)
+      for (std::uint32_t i = 0; i < run.count; ++i) record_entry(run.token + i, c + i);
+    return Cycle{run.count};
   });
   latency_.add(latency, same);
   const auto answers = static_cast<std::uint32_t>(at - now);
@@ -181,7 +184,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //    from its ready cycle.
 void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
-  const TimedQueue<ParkedToken>& q = *responses_[r];
+  const TimedQueue<ParkedRun>& q = *responses_[r];
   const std::uint32_t first = cursor_[r], end = end_[r];
   // Lookups that may still park a token (max_outstanding); outstanding_ never exceeds the limit.
   std::uint32_t room = options_.max_outstanding ? options_.max_outstanding - outstanding_[r] : ~std::uint32_t{0};

@@ -78,7 +78,7 @@ class TraceReplay final : public Component {
   ReplayOptions options_;
   // Per requester (unit index).
   std::vector<L1Cache*> l1_;
-  std::vector<TimedQueue<ParkedToken>*> responses_;
+  std::vector<TimedQueue<ParkedRun>*> responses_;
   std::vector<TimedQueue<std::uint8_t>*> retries_;
   std::vector<Cycle> hit_latency_;
   std::vector<std::uint32_t> cursor_, end_;  // positions in pending_
