@@ -70,7 +70,7 @@ class Owner final : public Component {
     if (r == AccessResult::kHit) ++answers[static_cast<std::uint32_t>(next_)], answer_cycle[static_cast<std::uint32_t>(next_)] = now;
     ++next_;
   }
-  void on_input(std::uint32_t, Cycle ready) override { wake(ready); }  // the L1's visit requests (ticks_l1)
+  void on_input(std::uint32_t, Cycle fill) override { wake(fill + 1); }  // the L1's fills (ticks_l1)
   Cycle next_active() const override {
     if (run_.count != 0) return now_ + 1;
     Cycle n = std::min(l1_.responses().next_ready(), l1_.retries().next_ready());

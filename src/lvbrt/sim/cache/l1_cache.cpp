@@ -121,10 +121,6 @@ void L1Cache::start_replay(int row, Cycle first) {
   note_progress();
 }
 
-void L1Cache::on_input(std::uint32_t, Cycle ready) {
-  if (owner_) owner_->on_input(owner_port_, ready + 1);
-}
-
 void L1Cache::tick(Cycle now) {
   after_last_tick_ = now + 1;
   // Step 1: install at most one arriving line and queue its row for replay.

@@ -109,15 +109,12 @@ class L1Cache final : public Component {
     return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
   }
 
-  /// Makes `owner` (the unit using this cache) responsible for ticking it: a fill pushed
-  /// with ready cycle f then calls owner.on_input(port, f + 1), the first cycle at which the
-  /// fill's tick can produce anything for the owner, which wakes itself as a ported queue
-  /// consumer does. The cache
-  /// must not be added to the engine as well (Engine::add_passive lists it).
-  void set_owner(Component& owner, std::uint32_t port) {
-    owner_ = &owner, owner_port_ = port;
-    fills_.set_consumer(this, 0);
-  }
+  /// Makes `owner` (the unit using this cache) responsible for ticking it: the fill queue
+  /// names the owner as its consumer with `port`, so a fill pushed with ready cycle f calls
+  /// owner.on_input(port, f), and the owner must visit by f + 1, the first cycle at which
+  /// the fill's tick can produce anything for it. The cache must not be added to the engine
+  /// as well (Engine::add_passive lists it).
+  void set_owner(Component& owner, std::uint32_t port) { fills_.set_consumer(&owner, port); }
   /// Runs, in order, every tick the engine would have given this cache up to and including
   /// cycle `now` (the owner calls it first in each of its visits). Exact because nothing but
   /// the owner reads the state a tick changes (tags, rows, response and retry queues; the
@@ -146,9 +143,6 @@ class L1Cache final : public Component {
   }
   bool busy() const override;
   void dump(std::ostream& os) const override;
-  /// The fill queue's notice (owner-ticked caches only; the queue names this cache with a
-  /// port, so nothing wakes it): forwarded to the owner.
-  void on_input(std::uint32_t port, Cycle ready) override;
 
   const L1Config& config() const { return config_; }
   std::size_t rows_in_use() const { return rab_.in_use(); }
@@ -182,8 +176,6 @@ class L1Cache final : public Component {
   Cycle stall_since_ = 0;
   Cycle fill_lead_ = 0;
   Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
-  Component* owner_ = nullptr;  // set_owner's, or null when the engine ticks this cache
-  std::uint32_t owner_port_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};

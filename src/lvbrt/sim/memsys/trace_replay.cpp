@@ -95,8 +95,10 @@ void TraceReplay::count_answers(std::uint32_t n) {
   note_progress();
 }
 
-// Requester `requester`'s L1 got a fill and asks for a visit at `ready` (L1Cache::set_owner).
-void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
+// Requester `requester`'s L1 got a fill ready at `fill`: its tick then produces the first
+// answers for the cycle after, when the requester must be visited (L1Cache::set_owner).
+void TraceReplay::on_input(std::uint32_t requester, Cycle fill) {
+  const Cycle ready = fill + 1;
   wake(ready);
   if (ready < due_.key(requester)) {
     due_.set(requester, ready);

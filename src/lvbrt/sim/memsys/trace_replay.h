@@ -47,7 +47,7 @@ class TraceReplay final : public Component {
   Cycle next_active() const override { return next_; }
   bool busy() const override;
   void dump(std::ostream& os) const override;
-  void on_input(std::uint32_t requester, Cycle ready) override;
+  void on_input(std::uint32_t requester, Cycle fill) override;  // an L1 fill (L1Cache::set_owner)
 
   /// Every entry answered, and simulated time has reached the last cycle of work taken ahead
   /// (a run of replayed answers or of lookups is taken when its first one is due).
