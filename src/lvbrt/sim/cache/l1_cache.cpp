@@ -28,17 +28,17 @@ std::uint32_t log2u(std::uint32_t v) {
 // owner, so none of these queues can overflow.
 L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, CacheCounters counters, Cycle hop_latency)
     : Component(std::move(name), clock),
-      config_(config),
-      c_(counters),
-      line_shift_(log2u(config.geometry.line_bytes)),
-      tags_(config.geometry.sets(), config.geometry.ways),
-      rab_(config.rab_rows, config.rays_per_row),
-      row_parked_(config.rab_rows, 0),
-      rays_per_row_(config.rays_per_row),
-      requests_(config.rab_rows, hop_latency),
       fills_(config.rab_rows, 1),
+      line_shift_(log2u(config.geometry.line_bytes)),
+      rays_per_row_(config.rays_per_row),
       responses_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1),
-      retries_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1) {
+      retries_(std::size_t{config.rab_rows} * config.rays_per_row + 2, 1),
+      requests_(config.rab_rows, hop_latency),
+      row_parked_(config.rab_rows, 0),
+      rab_(config.rab_rows, config.rays_per_row),
+      c_(counters),
+      tags_(config.geometry.sets(), config.geometry.ways),
+      config_(config) {
   fills_.set_consumer(this);
 }
 

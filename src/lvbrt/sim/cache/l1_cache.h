@@ -157,33 +157,37 @@ class L1Cache final : public Component {
   bool park(int row, std::uint32_t token, Cycle now, std::uint32_t count);  // tokens token.. in cycles now..; false when they do not fit
   Cycle next_tick() const { return std::max(next_active(), after_last_tick_); }  // as the engine would give it
 
-  L1Config config_;
-  CacheCounters c_;
-  std::uint32_t line_shift_;
-  TagArray tags_;
-  // The rows' waiters are runs; how many requesters each row has parked since it was allocated,
-  // the number rays_per_row bounds, is kept beside them.
-  BasicMshrFile<ParkedRun> rab_;
-  std::vector<std::uint32_t> row_parked_;
-  std::uint32_t rays_per_row_;
-  TimedQueue<std::uint64_t> requests_, fills_;
-  TimedQueue<ParkedRun> responses_;
-  TimedQueue<std::uint8_t> retries_;
-  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  // Declared in order of use: what every owner visit (catch_up, quiet_until, owner_visit) and
+  // lookup reads comes first, together, so that a visit touches few host cache lines (48
+  // caches' state does not stay in the host's L1 between two visits of one requester).
+  TimedQueue<std::uint64_t> fills_;
   int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_
   Cycle replay_end_ = 0;    // cycle of its last replay
-  bool stalled_ = false;
-  Cycle stall_since_ = 0;
-  Cycle fill_lead_ = 0;
   Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
+  Cycle fill_lead_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
   std::uint64_t waiting_line_ = kNoLine;
   int waiting_row_ = -1;
+  std::uint32_t line_shift_;
+  std::uint32_t rays_per_row_;
   // The line whose lookup found no free row last, until a lookup allocates one for it
   // (kNoLine otherwise): its retry skips the tags and the RAB index.
   std::uint64_t refused_line_ = kNoLine;
+  TimedQueue<ParkedRun> responses_;
+  TimedQueue<std::uint8_t> retries_;
+  TimedQueue<std::uint64_t> requests_;
+  // The rows' waiters are runs; how many requesters each row has parked since it was allocated,
+  // the number rays_per_row bounds, is kept beside them.
+  std::vector<std::uint32_t> row_parked_;
+  BasicMshrFile<ParkedRun> rab_;
+  CacheCounters c_;
+  TagArray tags_;
+  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  bool stalled_ = false;
+  Cycle stall_since_ = 0;
+  L1Config config_;
 };
 
 // Inline: access() and join_missed_row() park in the owner's lookup loop. A row's requesters
