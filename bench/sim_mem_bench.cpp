@@ -7,7 +7,8 @@
 //    memory system, grouping the trace by requester, the simulation, finalize and the JSON.
 //  * BM_SimMem<Kind>Simulate: only the engine run; the system and the per-trace state are
 //    built with the timer paused.
-// The trace itself is generated once, outside both.
+// The trace itself is generated once, outside both. BM_SimMemLocalSimulate adds an L1-hit
+// workload for comparison (see make()).
 
 #include <benchmark/benchmark.h>
 
@@ -17,10 +18,17 @@ namespace {
 
 using namespace lvbrt::sim;
 
+// "local" is stream within a 4 KB slice per requester (smaller than every L1): after a first
+// pass every access hits, the locality a traversal unit re-reading a kd-tree's top levels
+// sees. It is not part of the issue-6 target; it shows the rate when the L1s do their job.
 std::vector<TraceEntry> make(const char* kind, std::uint64_t count) {
   SyntheticOptions o;
   o.kind = kind;
   o.count = count;
+  if (o.kind == "local") {
+    o.kind = "stream";
+    o.footprint = std::uint64_t{o.requesters} * 4096;
+  }
   return make_synthetic(o);
 }
 
@@ -68,11 +76,13 @@ void BM_SimMemStream(benchmark::State& s) { replay(s, "stream"); }
 void BM_SimMemRandom(benchmark::State& s) { replay(s, "random"); }
 void BM_SimMemStreamSimulate(benchmark::State& s) { simulate_only(s, "stream"); }
 void BM_SimMemRandomSimulate(benchmark::State& s) { simulate_only(s, "random"); }
+void BM_SimMemLocalSimulate(benchmark::State& s) { simulate_only(s, "local"); }
 
 BENCHMARK(BM_SimMemStream)->Arg(1 << 20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SimMemRandom)->Arg(1 << 18)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SimMemStreamSimulate)->Arg(1 << 20)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SimMemRandomSimulate)->Arg(1 << 18)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SimMemLocalSimulate)->Arg(1 << 22)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
