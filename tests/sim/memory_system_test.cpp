@@ -96,6 +96,52 @@ TEST(MemorySystem, DeterministicAcrossRunsAndWithNoSkip) {
   }
 }
 
+// What only the skipping run does in the front end (L1s ticked late at each visit, and
+// ahead of an answer run) against --no-skip, which ticks every L1 every cycle, on many small
+// systems whose rows fill back to back: bursts of one line per requester, mostly new lines
+// as in stream, else one of 12 lines sharing an L1 set (hits after evictions); RABs of 2 to
+// 6 rows of 2 to 12 requesters, L2 latencies (the fill lead) of 1 to 12, entries mostly as
+// fast as accepted with some gaps. Every statistic and the end time must be the same. (The
+// lookup and answer runs are taken in both modes; tests/sim/identity checks those against a
+// recording.) Ticks run ahead past the requester's next lookups make it fail.
+TEST(MemorySystem, FrontEndShortcutsEqualNoSkipOnBurstyTraces) {
+  std::uint64_t x = 0x2545f4914f6cdd1dull;
+  const auto next = [&](std::uint64_t n) {
+    x ^= x >> 12, x ^= x << 25, x ^= x >> 27;
+    return (x * 0x2545f4914f6cdd1dull >> 11) % n;
+  };
+  for (int seed = 0; seed < 60; ++seed) {
+    SCOPED_TRACE(seed);
+    MemoryConfig cfg;
+    for (UnitTypeMemory& u : cfg.units) {
+      u.count = 2;
+      u.l1.rab_rows = static_cast<std::uint32_t>(2 + next(5));
+      u.l1.rays_per_row = static_cast<std::uint32_t>(2 + next(11));
+      u.l2.geometry.hit_latency = static_cast<std::uint32_t>(1 + next(12));
+      u.l2.mshrs = static_cast<std::uint32_t>(2 + next(15));
+    }
+    std::vector<TraceEntry> trace;
+    const std::uint32_t requesters = cfg.total_units();
+    std::vector<Cycle> at(requesters, 0);
+    std::vector<std::uint64_t> fresh(requesters, 0);
+    for (int burst = 0; burst < 600; ++burst) {
+      const auto r = static_cast<std::uint32_t>(next(requesters));
+      // Mostly the requester's next new line (as in stream), else one of 12 lines that share
+      // an L1 set (hits and evictions).
+      const std::uint64_t line =
+          (std::uint64_t{r} << 24) + (next(4) != 0 ? (1 << 20) + fresh[r]++ : next(12) * 64);
+      const std::uint64_t length = 1 + next(14);
+      if (next(16) == 0) at[r] += next(200);
+      for (std::uint64_t k = 0; k < length; ++k) trace.push_back({at[r], r, line * 64 + 8 * (k % 8)});
+    }
+    const ReplayRun skip = run_replay(cfg, trace);
+    cfg.skip_idle = false;
+    const ReplayRun reference = run_replay(cfg, trace);
+    ASSERT_EQ(skip.stats, reference.stats);
+    ASSERT_EQ(skip.result.end_ps, reference.result.end_ps);
+  }
+}
+
 TEST(MemorySystem, TraceGapsAreSkippedAndDoNotTripTheWatchdog) {
   MemoryConfig cfg;
   cfg.watchdog_cycles = 1000;

@@ -127,9 +127,18 @@ class L1Cache final : public Component {
   /// catches up first, and a lookup never moves a tick earlier (it can only move the
   /// replaying row's end later, which the engine's earlier tick at the old end saw as a
   /// tick without work).
+  ///
+  /// The owner may also run ticks ahead, catch_up(x) for an x after the present cycle now,
+  /// when it makes no lookup in the cycles up to x and x <= ahead_limit(now): a tick at c
+  /// reads only this cache's state, the owner's lookups before c and the fills ready by c,
+  /// and before now + 1 + fill lead only the fills already queued can be ready (the L2
+  /// pushes in its ticks with that lead). What such a tick produces is queued for the owner
+  /// with its own cycles, and nothing else sees it.
   void catch_up(Cycle now) {
     for (Cycle c = next_tick(); c <= now; c = next_tick()) tick(c);
   }
+  /// The last cycle whose tick the owner may run ahead in cycle now (see catch_up()).
+  Cycle ahead_limit(Cycle now) const { return now + fill_lead_; }
   /// The owner's latest next visit: the cycle after this cache's next tick (kNever if none).
   Cycle owner_visit() const {
     const Cycle c = next_tick();

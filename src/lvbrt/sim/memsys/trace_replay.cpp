@@ -139,7 +139,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // stretch of equal latencies as one add (it is a sum).
   Cycle latency = 0;
   std::uint64_t same = 0;
-  const Cycle at = q.take_run(now, [&](const ParkedRun& run, Cycle c) {
+  const auto answer = [&](const ParkedRun& run, Cycle c) {
     const Cycle l = c - run.parked;
     if (l != latency) {
       if (same) latency_.add(latency, same);
@@ -149,7 +149,24 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
     if (options_.record_entries)
       for (std::uint32_t i = 0; i < run.count; ++i) record_entry(run.token + i, c + i);
     return Cycle{run.count};
-  });
+  };
+  L1Cache& l1 = *l1_[r];
+  Cycle at = q.take_run(now, answer);
+  // The L1's ticks in the run's cycles may queue the next answers (a filled row waiting for
+  // this one starts at its end): those ticks are run now, ahead (L1Cache::catch_up has the
+  // argument: the requester only answers until `at`, and no fill but those queued can be
+  // ready before ahead_limit), and the run goes on with what they queued while it is ready
+  // by its turn. Not under --no-skip, whose per-cycle ticks are the reference.
+  // A run of one answer ends before any tick not yet run (the visit caught up to now).
+  if (skip_idle() && at > now + 1) {
+    const Cycle last_ahead = l1.ahead_limit(now);
+    for (;;) {
+      l1.catch_up(std::min(at - 1, last_ahead));
+      const Cycle end = q.take_run(at, answer);
+      if (end == at) break;
+      at = end;
+    }
+  }
   latency_.add(latency, same);
   const auto answers = static_cast<std::uint32_t>(at - now);
   outstanding_[r] -= answers;
@@ -158,10 +175,11 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   busy_until_[r] = at;
   last_taken_ = std::max(last_taken_, at - 1);
   // The lookups after the run are issue_run's too when they come before the L1's next tick:
-  // no answer is ready at the run's end (it stopped there) and none can be pushed for it
-  // without a tick; the retry notices ready by then were all queued by past ticks, and the
+  // every tick before `at` has run (quiet > at means the next one is later), no answer is
+  // ready at the run's end (it stopped there) and none can be pushed for it without a tick;
+  // the retry notices ready by then were all queued by ticks that have run, and the
   // per-cycle requester would have taken them, at no cost, in the run's cycles.
-  const Cycle quiet = l1_[r]->quiet_until(now);
+  const Cycle quiet = l1.quiet_until(now);
   if (at >= quiet) return;
   while (retry.ready(at)) retry.pop(), blocked_[r] = 0;
   if (!blocked_[r]) issue_run(r, at, quiet);
