@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <deque>
 #include <iosfwd>
+#include <vector>
 
 #include "lvbrt/sim/cache/cache_config.h"
 #include "lvbrt/sim/cache/cache_stats.h"
@@ -34,10 +35,15 @@ namespace lvbrt::sim {
 enum class AccessResult : std::uint8_t { kHit, kMiss, kMergedMiss, kStall };
 const char* access_result_name(AccessResult r);
 
-/// A parked requester as the L1 hands it back: the owner's token and the cycle of the lookup
-/// that parked it (the owner's latency needs it, and the L1 has it at hand).
-struct ParkedToken {
+/// Parked requesters as the L1 hands them back: the owner's tokens token, token + 1, ...,
+/// token + count - 1, parked by lookups in the cycles parked, parked + 1, ... (the owner's
+/// latency needs the cycle, and the L1 has it at hand). A unit's lookups of one line in
+/// consecutive cycles with consecutive tokens, the common case of a row's requesters, are
+/// one run, so parking, replaying and answering them costs one step per run, not per
+/// requester.
+struct ParkedRun {
   std::uint32_t token;
+  std::uint32_t count;
   Cycle parked;
 };
 
@@ -48,13 +54,13 @@ class L1Cache final : public Component {
 
   /// One lookup by the owning unit in cycle `now` (at most one per cycle). A hit's data is
   /// ready at now + hit_latency; Miss and MergedMiss park `token`, which comes back on
-  /// responses() (with now) when the line arrives; Stall changes nothing except the stall counters and
+  /// responses() (in a run, with now) when the line arrives; Stall changes nothing except the stall counters and
   /// promises a notice on retries() once a retry may succeed.
   AccessResult access(std::uint64_t addr, std::uint32_t token, Cycle now) {
     const std::uint64_t line = addr >> line_shift_;
     // Most lookups join the row missed last (see waiting_line_); that case is inlined into
     // the owner's loop, everything else (including a full waiting row) is look_up's.
-    if (line == waiting_line_ && rab_.add_waiter(waiting_row_, {token, now})) {
+    if (line == waiting_line_ && park(waiting_row_, token, now, 1)) {
       ++*c_.accesses, ++*c_.merged_misses;
       return AccessResult::kMergedMiss;
     }
@@ -65,14 +71,14 @@ class L1Cache final : public Component {
   std::uint64_t line_of(std::uint64_t addr) const { return addr >> line_shift_; }
   /// Right after access() returned Miss, until this cache's next tick: how many lookups of
   /// that line would still join its row (MergedMiss) before one would Stall.
-  std::uint32_t missed_row_room() const { return rab_.room(waiting_row_); }
+  std::uint32_t missed_row_room() const { return rays_per_row_ - row_parked_[static_cast<std::size_t>(waiting_row_)]; }
   /// Right after access() returned Miss, until this cache's next tick: the owner's next
   /// `count` lookups, all of that line, with the tokens first_token, first_token + 1, ... in
   /// the cycles first_cycle, first_cycle + 1, ... (count <= missed_row_room()). Each joins the
   /// row, exactly as `count` calls of access() would (MergedMiss, access() merging into the
   /// row missed last), in one call.
   void join_missed_row(std::uint32_t first_token, Cycle first_cycle, std::uint32_t count) {
-    rab_.add_waiters(waiting_row_, count, [&](std::uint32_t i) { return ParkedToken{first_token + i, first_cycle + i}; });
+    park(waiting_row_, first_token, first_cycle, count);
     *c_.accesses += count, *c_.merged_misses += count;
   }
 
@@ -81,9 +87,10 @@ class L1Cache final : public Component {
   const TimedQueue<std::uint64_t>& requests() const { return requests_; }
   /// Lines delivered by the L2; this cache is their consumer.
   TimedQueue<std::uint64_t>& fills() { return fills_; }
-  /// Replayed tokens for the owner, one visible per cycle; set the owner with set_consumer().
-  TimedQueue<ParkedToken>& responses() { return responses_; }
-  const TimedQueue<ParkedToken>& responses() const { return responses_; }
+  /// Replayed tokens for the owner, one per cycle: a run's tokens are ready one cycle apart
+  /// from the run's ready cycle, each run starting after the one before it has ended.
+  TimedQueue<ParkedRun>& responses() { return responses_; }
+  const TimedQueue<ParkedRun>& responses() const { return responses_; }
   /// Retry notices after a Stall (the value means nothing); a notice costs the owner no cycle.
   /// Separate from responses() because a started row's tokens are queued ahead of time.
   TimedQueue<std::uint8_t>& retries() { return retries_; }
@@ -102,15 +109,12 @@ class L1Cache final : public Component {
     return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
   }
 
-  /// Makes `owner` (the unit using this cache) responsible for ticking it: a fill pushed
-  /// with ready cycle f then calls owner.on_input(port, f + 1), the first cycle at which the
-  /// fill's tick can produce anything for the owner, which wakes itself as a ported queue
-  /// consumer does. The cache
-  /// must not be added to the engine as well (Engine::add_passive lists it).
-  void set_owner(Component& owner, std::uint32_t port) {
-    owner_ = &owner, owner_port_ = port;
-    fills_.set_consumer(this, 0);
-  }
+  /// Makes `owner` (the unit using this cache) responsible for ticking it: the fill queue
+  /// names the owner as its consumer with `port`, so a fill pushed with ready cycle f calls
+  /// owner.on_input(port, f), and the owner must visit by f + 1, the first cycle at which
+  /// the fill's tick can produce anything for it. The cache must not be added to the engine
+  /// as well (Engine::add_passive lists it).
+  void set_owner(Component& owner, std::uint32_t port) { fills_.set_consumer(&owner, port); }
   /// Runs, in order, every tick the engine would have given this cache up to and including
   /// cycle `now` (the owner calls it first in each of its visits). Exact because nothing but
   /// the owner reads the state a tick changes (tags, rows, response and retry queues; the
@@ -123,9 +127,18 @@ class L1Cache final : public Component {
   /// catches up first, and a lookup never moves a tick earlier (it can only move the
   /// replaying row's end later, which the engine's earlier tick at the old end saw as a
   /// tick without work).
+  ///
+  /// The owner may also run ticks ahead, catch_up(x) for an x after the present cycle now,
+  /// when it makes no lookup in the cycles up to x and x <= ahead_limit(now): a tick at c
+  /// reads only this cache's state, the owner's lookups before c and the fills ready by c,
+  /// and before now + 1 + fill lead only the fills already queued can be ready (the L2
+  /// pushes in its ticks with that lead). What such a tick produces is queued for the owner
+  /// with its own cycles, and nothing else sees it.
   void catch_up(Cycle now) {
     for (Cycle c = next_tick(); c <= now; c = next_tick()) tick(c);
   }
+  /// The last cycle whose tick the owner may run ahead in cycle now (see catch_up()).
+  Cycle ahead_limit(Cycle now) const { return now + fill_lead_; }
   /// The owner's latest next visit: the cycle after this cache's next tick (kNever if none).
   Cycle owner_visit() const {
     const Cycle c = next_tick();
@@ -139,9 +152,6 @@ class L1Cache final : public Component {
   }
   bool busy() const override;
   void dump(std::ostream& os) const override;
-  /// The fill queue's notice (owner-ticked caches only; the queue names this cache with a
-  /// port, so nothing wakes it): forwarded to the owner.
-  void on_input(std::uint32_t port, Cycle ready) override;
 
   const L1Config& config() const { return config_; }
   std::size_t rows_in_use() const { return rab_.in_use(); }
@@ -153,33 +163,58 @@ class L1Cache final : public Component {
   AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
   void notify_retry(Cycle now);
   void start_replay(int row, Cycle first);  // queues every waiter of `row`, one per cycle from `first`
+  bool park(int row, std::uint32_t token, Cycle now, std::uint32_t count);  // tokens token.. in cycles now..; false when they do not fit
   Cycle next_tick() const { return std::max(next_active(), after_last_tick_); }  // as the engine would give it
 
-  L1Config config_;
-  CacheCounters c_;
-  std::uint32_t line_shift_;
-  TagArray tags_;
-  BasicMshrFile<ParkedToken> rab_;
-  TimedQueue<std::uint64_t> requests_, fills_;
-  TimedQueue<ParkedToken> responses_;
-  TimedQueue<std::uint8_t> retries_;
-  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  // Declared in order of use: what every owner visit (catch_up, quiet_until, owner_visit) and
+  // lookup reads comes first, together, so that a visit touches few host cache lines (48
+  // caches' state does not stay in the host's L1 between two visits of one requester).
+  TimedQueue<std::uint64_t> fills_;
   int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_
   Cycle replay_end_ = 0;    // cycle of its last replay
-  bool stalled_ = false;
-  Cycle stall_since_ = 0;
-  Cycle fill_lead_ = 0;
   Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
-  Component* owner_ = nullptr;  // set_owner's, or null when the engine ticks this cache
-  std::uint32_t owner_port_ = 0;
+  Cycle fill_lead_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
   std::uint64_t waiting_line_ = kNoLine;
   int waiting_row_ = -1;
+  std::uint32_t line_shift_;
+  std::uint32_t rays_per_row_;
   // The line whose lookup found no free row last, until a lookup allocates one for it
   // (kNoLine otherwise): its retry skips the tags and the RAB index.
   std::uint64_t refused_line_ = kNoLine;
+  TimedQueue<ParkedRun> responses_;
+  TimedQueue<std::uint8_t> retries_;
+  TimedQueue<std::uint64_t> requests_;
+  // The rows' waiters are runs; how many requesters each row has parked since it was allocated,
+  // the number rays_per_row bounds, is kept beside them.
+  std::vector<std::uint32_t> row_parked_;
+  BasicMshrFile<ParkedRun> rab_;
+  CacheCounters c_;
+  TagArray tags_;
+  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  bool stalled_ = false;
+  Cycle stall_since_ = 0;
+  L1Config config_;
 };
+
+// Inline: access() and join_missed_row() park in the owner's lookup loop. A row's requesters
+// stay in parking order whether they extend its newest run or start a new one.
+inline bool L1Cache::park(int row, std::uint32_t token, Cycle now, std::uint32_t count) {
+  std::uint32_t& parked = row_parked_[static_cast<std::size_t>(row)];
+  if (parked + count > rays_per_row_) return false;
+  parked += count;
+  if (rab_.waiting(row) != 0) {
+    ParkedRun& newest = rab_.newest_waiter(row);
+    if (newest.token + newest.count == token && newest.parked + newest.count == now) {
+      newest.count += count;
+      return true;
+    }
+  }
+  // A row holds rays_per_row waiters and every run at least one requester: there is room.
+  rab_.add_waiter(row, {token, count, now});
+  return true;
+}
 
 }  // namespace lvbrt::sim

@@ -95,8 +95,10 @@ void TraceReplay::count_answers(std::uint32_t n) {
   note_progress();
 }
 
-// Requester `requester`'s L1 got a fill and asks for a visit at `ready` (L1Cache::set_owner).
-void TraceReplay::on_input(std::uint32_t requester, Cycle ready) {
+// Requester `requester`'s L1 got a fill ready at `fill`: its tick then produces the first
+// answers for the cycle after, when the requester must be visited (L1Cache::set_owner).
+void TraceReplay::on_input(std::uint32_t requester, Cycle fill) {
+  const Cycle ready = fill + 1;
   wake(ready);
   if (ready < due_.key(requester)) {
     due_.set(requester, ready);
@@ -123,7 +125,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
-  TimedQueue<ParkedToken>& q = *responses_[r];
+  TimedQueue<ParkedRun>& q = *responses_[r];
   if (!q.ready(now)) {
     if (!blocked_[r]) issue_run(r, now, l1_[r]->quiet_until(now));
     return;
@@ -132,19 +134,39 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   // that are ready by their turn (a replayed row: one cycle apart) are answered in the
   // following cycles whatever else happens; take that whole run now, each at its own cycle.
   // A token queued later lands behind the run, so nothing can overtake it.
-  // A row's answers usually share one latency (issued and answered in consecutive cycles):
-  // the histogram takes each stretch of equal latencies as one add (it is a sum).
+  // A run's requesters were parked in consecutive cycles and are answered in consecutive
+  // cycles, so they share one latency; so do a row's runs, usually: the histogram takes each
+  // stretch of equal latencies as one add (it is a sum).
   Cycle latency = 0;
   std::uint64_t same = 0;
-  const Cycle at = q.take_run(now, [&](const ParkedToken& answer, Cycle c) {
-    const Cycle l = c - answer.parked;
+  const auto answer = [&](const ParkedRun& run, Cycle c) {
+    const Cycle l = c - run.parked;
     if (l != latency) {
       if (same) latency_.add(latency, same);
       latency = l, same = 0;
     }
-    ++same;
-    if (options_.record_entries) record_entry(answer.token, c);
-  });
+    same += run.count;
+    if (options_.record_entries)
+      for (std::uint32_t i = 0; i < run.count; ++i) record_entry(run.token + i, c + i);
+    return Cycle{run.count};
+  };
+  L1Cache& l1 = *l1_[r];
+  Cycle at = q.take_run(now, answer);
+  // The L1's ticks in the run's cycles may queue the next answers (a filled row waiting for
+  // this one starts at its end): those ticks are run now, ahead (L1Cache::catch_up has the
+  // argument: the requester only answers until `at`, and no fill but those queued can be
+  // ready before ahead_limit), and the run goes on with what they queued while it is ready
+  // by its turn. Not under --no-skip, whose per-cycle ticks are the reference.
+  // A run of one answer ends before any tick not yet run (the visit caught up to now).
+  if (skip_idle() && at > now + 1) {
+    const Cycle last_ahead = l1.ahead_limit(now);
+    for (;;) {
+      l1.catch_up(std::min(at - 1, last_ahead));
+      const Cycle end = q.take_run(at, answer);
+      if (end == at) break;
+      at = end;
+    }
+  }
   latency_.add(latency, same);
   const auto answers = static_cast<std::uint32_t>(at - now);
   outstanding_[r] -= answers;
@@ -153,10 +175,11 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   busy_until_[r] = at;
   last_taken_ = std::max(last_taken_, at - 1);
   // The lookups after the run are issue_run's too when they come before the L1's next tick:
-  // no answer is ready at the run's end (it stopped there) and none can be pushed for it
-  // without a tick; the retry notices ready by then were all queued by past ticks, and the
+  // every tick before `at` has run (quiet > at means the next one is later), no answer is
+  // ready at the run's end (it stopped there) and none can be pushed for it without a tick;
+  // the retry notices ready by then were all queued by ticks that have run, and the
   // per-cycle requester would have taken them, at no cost, in the run's cycles.
-  const Cycle quiet = l1_[r]->quiet_until(now);
+  const Cycle quiet = l1.quiet_until(now);
   if (at >= quiet) return;
   while (retry.ready(at)) retry.pop(), blocked_[r] = 0;
   if (!blocked_[r]) issue_run(r, at, quiet);
@@ -181,7 +204,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //    from its ready cycle.
 void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
-  const TimedQueue<ParkedToken>& q = *responses_[r];
+  const TimedQueue<ParkedRun>& q = *responses_[r];
   const std::uint32_t first = cursor_[r], end = end_[r];
   // Lookups that may still park a token (max_outstanding); outstanding_ never exceeds the limit.
   std::uint32_t room = options_.max_outstanding ? options_.max_outstanding - outstanding_[r] : ~std::uint32_t{0};
