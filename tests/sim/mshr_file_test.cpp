@@ -26,7 +26,7 @@ TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
         file.release(it->second);
         model.erase(it);
       } else if (it == model.end()) {
-        const int e = file.allocate(line);
+        const int e = file.allocate(line, 0);
         ASSERT_EQ(e < 0, model.size() == entries);
         if (e >= 0) model[line] = e;
       }
@@ -36,12 +36,14 @@ TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
   }
 }
 
-// Waiters come back oldest first; the newest one can be changed in place; an entry parks at
-// most waiters_per_entry, counting the ones taken until it is released.
+// An entry starts with its allocating waiter; waiters come back oldest first; the newest one
+// can be changed in place; an entry parks at most waiters_per_entry, counting the ones taken,
+// until it is released.
 TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
   MshrFile file(2, 4);
-  const int e = file.allocate(7);
-  ASSERT_TRUE(file.add_waiter(e, 100));
+  const int e = file.allocate(7, 100);
+  ASSERT_GE(e, 0);
+  EXPECT_EQ(file.find(7), e);
   ASSERT_TRUE(file.add_waiter(e, 40));
   file.newest_waiter(e) = 41;
   ASSERT_TRUE(file.add_waiter(e, 42));
@@ -52,26 +54,15 @@ TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
   EXPECT_EQ(file.waiting(e), 0u);
   EXPECT_TRUE(file.add_waiter(e, 43));
   EXPECT_FALSE(file.add_waiter(e, 44)) << "taken waiters do not free their slots until the entry is released";
-  file.release(e);
-  const int again = file.allocate(8);
-  ASSERT_GE(again, 0);
-  for (std::uint32_t w = 0; w < 4; ++w) EXPECT_TRUE(file.add_waiter(again, w));
-  EXPECT_FALSE(file.add_waiter(again, 4));
-}
-
-TEST(MshrFile, AllocatingWithAWaiterEqualsAllocateThenAddWaiter) {
-  MshrFile file(2, 3);
-  const int e = file.allocate(9, 5u);
-  ASSERT_GE(e, 0);
-  EXPECT_EQ(file.find(9), e);
-  EXPECT_EQ(file.waiting(e), 1u);
-  EXPECT_EQ(file.room(e), 2u);
-  ASSERT_TRUE(file.add_waiter(e, 6));
-  EXPECT_EQ(file.pop_waiter(e), 5u);
-  EXPECT_EQ(file.pop_waiter(e), 6u);
-  ASSERT_GE(file.allocate(10), 0);
-  EXPECT_LT(file.allocate(11, 7u), 0) << "no free entry";
+  ASSERT_GE(file.allocate(9, 1), 0);
+  EXPECT_LT(file.allocate(11, 7), 0) << "no free entry";
   EXPECT_LT(file.find(11), 0);
+  file.release(e);
+  const int again = file.allocate(8, 0);
+  ASSERT_GE(again, 0);
+  for (std::uint32_t w = 1; w < 4; ++w) EXPECT_TRUE(file.add_waiter(again, w));
+  EXPECT_FALSE(file.add_waiter(again, 4));
+  EXPECT_EQ(file.pop_waiter(again), 0u);
 }
 
 }  // namespace

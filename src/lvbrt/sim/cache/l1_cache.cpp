@@ -43,14 +43,13 @@ L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, Ca
 }
 
 inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t token, Cycle now) {
-  const int row = rab_.allocate(line);
+  const int row = rab_.allocate(line, {token, 1, now});
   if (row < 0) {
     refused_line_ = line;
     return stall(now);
   }
   refused_line_ = kNoLine;
-  row_parked_[static_cast<std::size_t>(row)] = 0;
-  park(row, token, now, 1);
+  row_parked_[static_cast<std::size_t>(row)] = 1;
   ++*c_.accesses, ++*c_.misses;
   requests_.push(now, line);
   waiting_line_ = line, waiting_row_ = row;

@@ -33,13 +33,16 @@ class BasicMshrFile {
     while (e >= 0 && entries_[static_cast<std::size_t>(e)].line != line) e = entries_[static_cast<std::size_t>(e)].next;
     return e;
   }
-  /// A fresh entry for `line`, or -1 when all are in use.
-  int allocate(std::uint64_t line) { return claim(line, 0); }
-  /// A fresh entry for `line` with `waiter` parked in it (allocate, then add_waiter, in one:
-  /// a miss allocates its entry for its own requester), or -1 when all are in use.
+  /// A fresh entry for `line` with `waiter` parked in it (a miss allocates its entry for its
+  /// own requester), or -1 when all are in use.
   int allocate(std::uint64_t line, const Waiter& waiter) {
-    const int e = claim(line, 1);
-    if (e >= 0) waiters_[static_cast<std::size_t>(e) * per_] = waiter;
+    if (free_count_ == 0) return -1;
+    const int e = free_[--free_count_];
+    assert(line != kFree && find(line) < 0);
+    int& head = buckets_[bucket(line)];
+    entries_[static_cast<std::size_t>(e)] = {line, 0, 1, head};
+    head = e;
+    waiters_[static_cast<std::size_t>(e) * per_] = waiter;
     return e;
   }
   /// Parks a waiter; false when the entry already holds waiters_per_entry.
@@ -93,17 +96,6 @@ class BasicMshrFile {
 
  private:
   static constexpr std::uint64_t kFree = ~std::uint64_t{0};
-
-  // A free entry for `line` with room reserved for `count` waiters (<= waiters_per_entry).
-  int claim(std::uint64_t line, std::uint32_t count) {
-    if (free_count_ == 0) return -1;
-    const int e = free_[--free_count_];
-    assert(line != kFree && find(line) < 0 && count <= per_);
-    int& head = buckets_[bucket(line)];
-    entries_[static_cast<std::size_t>(e)] = {line, 0, count, head};
-    head = e;
-    return e;
-  }
 
   // Multiplicative hashing: strided lines (a power-of-two stride) spread over the buckets.
   std::size_t bucket(std::uint64_t line) const {
