@@ -19,7 +19,8 @@ namespace lvbrt::sim {
 template <class T>
 class TimedQueue {
  public:
-  explicit TimedQueue(std::size_t capacity = 1, Cycle delay = 1) : slots_(capacity), delay_(delay) {
+  explicit TimedQueue(std::size_t capacity = 1, Cycle delay = 1)
+      : slots_(capacity), capacity_(capacity), delay_(delay) {
     assert(capacity >= 1 && delay >= 1);
   }
 
@@ -29,10 +30,10 @@ class TimedQueue {
   void set_consumer(Component* c, std::uint32_t port = kNoPort) { consumer_ = c, port_ = port; }
   static constexpr std::uint32_t kNoPort = 0xffffffffu;
 
-  std::size_t capacity() const { return slots_.size(); }
+  std::size_t capacity() const { return capacity_; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
-  bool can_push() const { return size_ < slots_.size(); }
+  bool can_push() const { return size_ < capacity_; }
   Cycle delay() const { return delay_; }
 
   /// Pushes at cycle `now`; visible from now + delay. Precondition: can_push().
@@ -44,7 +45,7 @@ class TimedQueue {
     assert(size_ == 0 || ready >= back_ready_);
     // Wrap by compare, not %: a division per push/pop was a measurable cost.
     std::size_t tail = head_ + size_;
-    if (tail >= slots_.size()) tail -= slots_.size();
+    if (tail >= capacity_) tail -= capacity_;
     Slot& s = slots_[tail];
     s.ready = ready;
     s.value = value;
@@ -71,7 +72,7 @@ class TimedQueue {
   template <class F>
   Cycle take_run(Cycle at, F&& f) {
     const Slot* slots = slots_.data();
-    const std::size_t capacity = slots_.size();
+    const std::size_t capacity = capacity_;
     std::size_t head = head_, size = size_;
     while (size != 0 && slots[head].ready <= at) {
       at += f(slots[head].value, at);
@@ -85,7 +86,7 @@ class TimedQueue {
   T pop() {
     assert(size_);
     T v = slots_[head_].value;
-    if (++head_ == slots_.size()) head_ = 0;
+    if (++head_ == capacity_) head_ = 0;
     --size_;
     return v;
   }
@@ -104,6 +105,9 @@ class TimedQueue {
     T value{};
   };
   std::vector<Slot> slots_;
+  // slots_.size(), kept: the vector's size is a division by sizeof(Slot) (24 bytes for a
+  // ParkedRun), and every push and pop wraps with it.
+  std::size_t capacity_;
   std::size_t head_ = 0, size_ = 0;
   Cycle back_ready_ = 0;
   Cycle delay_;
