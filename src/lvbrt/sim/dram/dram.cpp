@@ -111,10 +111,14 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
 void Dram::enqueue(const MemRequest& r, Ps now) {
   const DramLocation loc = map_.decode(r.addr);
   const Cycle visible = clock().cycle_after(now);
-  channels_[loc.channel].enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible);
-  channel_next_[loc.channel] = channels_[loc.channel].next_active();
-  next_ = std::min(next_, visible);
-  wake(visible);
+  DramChannel& ch = channels_[loc.channel];
+  ch.enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible, skip_idle());
+  // The channel is due at `visible` or earlier, or (a request it queued at once) when it was
+  // due before.
+  const Cycle due = ch.next_active();
+  channel_next_[loc.channel] = due;
+  next_ = std::min(next_, due);
+  if (due <= visible) wake(visible);
 }
 
 void Dram::tick(Cycle now) {

@@ -72,15 +72,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   std::size_t n = arrivals_head_;
   while (n < arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[n])].arrival <= c) ++n;
   if (n == arrivals_head_) return;
-  for (std::size_t i = arrivals_head_; i < n; ++i) {
-    const int s = arrivals_[i];
-    Request& r = slots_[static_cast<std::size_t>(s)];
-    bank_queue_[r.bank].push_back({r.row, s});
-    queued_banks_ |= std::uint64_t{1} << r.bank;
-    r.older = newest_;
-    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
-    newest_ = s;
-  }
+  for (std::size_t i = arrivals_head_; i < n; ++i) queue_visible(arrivals_[i]);
   arrivals_head_ = n;
   pop_front_done(arrivals_, arrivals_head_);
   next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;

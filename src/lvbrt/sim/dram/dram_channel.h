@@ -56,9 +56,11 @@ class DramChannel {
   /// Room for another request (the queue holds requests until their last column command).
   bool can_accept() const { return held_ < capacity_; }
   /// A request decoded to this channel (bank and row of its DramLocation), visible from cycle
-  /// `visible`.
+  /// `visible`. `ticked_when_due`: the channel is ticked only in the cycles its next_active()
+  /// names (the facade's skip mode), which lets a request the channel could not see before its
+  /// next tick anyway be queued at once (see the definition).
   void enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row, std::uint32_t bytes,
-               bool write, Cycle visible);
+               bool write, Cycle visible, bool ticked_when_due);
 
   /// Does cycle c's work in channels[i] for each bit i of `due`, in index order, and writes
   /// each one's next_active() to next[i]. A request whose last column command issues in c is
@@ -97,6 +99,15 @@ class DramChannel {
   bool tick(Cycle c, std::vector<DramCompletion>& done);  // one channel's part of tick_due(); true: freed
   // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
+  // Slot s joins its bank's queue and the arrival order (inline: enqueue() calls it).
+  void queue_visible(int s) {
+    Request& r = slots_[static_cast<std::size_t>(s)];
+    bank_queue_[r.bank].push_back({r.row, s});
+    queued_banks_ |= std::uint64_t{1} << r.bank;
+    r.older = newest_;
+    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
+    newest_ = s;
+  }
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
   void assign_idle_banks();        // assign_waiting_requests() when an idle bank has some
   void assign_waiting_requests();
@@ -174,15 +185,25 @@ class DramChannel {
 
 // enqueue() is inline: a few stores the facade would otherwise call for.
 inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
-                                 std::uint32_t bytes, bool write, Cycle visible) {
+                                 std::uint32_t bytes, bool write, Cycle visible, bool ticked_when_due) {
   assert(can_accept());
   const int s = free_.back();
   free_.pop_back();
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
   slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
+  ++held_;
+  // Queued at once when its bank is busy, no tick comes before `visible` (next_ >= visible)
+  // and no earlier arrival waits: the tick at `visible` would only have queued it (a busy
+  // bank is assigned nothing), and any arrival after it that cycle still queues behind it, so
+  // the first tick at or after `visible` finds the queues as before. That tick would change
+  // nothing else, so the channel is not ticked for it. (A request to an idle bank waits for
+  // its tick: a request arriving with it may be the one the scheduler picks.)
+  if (ticked_when_due && next_ >= visible && arrivals_head_ == arrivals_.size() && !(idle_banks_ >> bank & 1)) {
+    queue_visible(s);
+    return;
+  }
   arrivals_.push_back(s);
   next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
-  ++held_;
   next_ = std::min(next_, visible);
 }
 
