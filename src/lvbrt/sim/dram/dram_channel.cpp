@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <span>
 
 namespace lvbrt::sim {
 namespace {
@@ -57,6 +58,7 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
   idle_banks_ = all_banks_;
   arrivals_.reserve(capacity_);
   bank_queue_.resize(config.timing.nbk);
+  bank_queue_head_.assign(config.timing.nbk, 0);
   if (config.refresh) refresh_due_ = t_.tREFI, next_ = refresh_due_;
   plan_commands();
 }
@@ -98,16 +100,22 @@ void DramChannel::assign_waiting_requests() {
     for (; candidates != 0; candidates &= candidates - 1) {
       const auto b = static_cast<std::uint32_t>(std::countr_zero(candidates));
       Bank& bank = banks_[b];
-      std::vector<QueuedRequest>& waiting = bank_queue_[b];
-      assert(bank.current < 0 && !waiting.empty());
+      std::vector<QueuedRequest>& queue = bank_queue_[b];
+      std::size_t& head = bank_queue_head_[b];
+      assert(bank.current < 0 && head < queue.size());
+      const std::span<QueuedRequest> waiting(queue.data() + head, queue.size() - head);
       const int k = scheduler_.pick(waiting, bank.open_row, slots_[static_cast<std::size_t>(oldest_)].bank == b);
       if (k < 0) {
         left_idle = true;
         continue;
       }
       const int s = waiting[static_cast<std::size_t>(k)].slot;
-      waiting.erase(waiting.begin() + k);
-      if (waiting.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
+      // The ones before it move up one (FR-FCFS takes the first to the open row, usually
+      // near the front), so the queue keeps its order.
+      for (std::size_t i = static_cast<std::size_t>(k); i != 0; --i) waiting[i] = waiting[i - 1];
+      ++head;
+      pop_front_done(queue, head);
+      if (queue.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
       bank.current = s;
       const Request& r = slots_[static_cast<std::size_t>(s)];
       (r.older >= 0 ? slots_[static_cast<std::size_t>(r.older)].newer : oldest_) = r.newer;

@@ -137,7 +137,10 @@ class DramChannel {
   // Visible, unassigned requests: per bank oldest first (what the scheduler sees), and all of
   // them in arrival order as a list through Request::older/newer (the channel's oldest is
   // the head, for FCFS), so taking one moves no other.
+  // A bank's queue starts at its head index (taking the oldest only moves the head; taking
+  // another moves the ones before it), compacted with pop_front_done().
   std::vector<std::vector<QueuedRequest>> bank_queue_;
+  std::vector<std::size_t> bank_queue_head_;
   int oldest_ = -1, newest_ = -1;
   std::vector<Bank> banks_;
   // Per bank, kept in step with banks_ so the per-tick scans read two small arrays: the
@@ -153,7 +156,7 @@ class DramChannel {
   std::uint64_t all_banks_;           // bits 0 .. nbk - 1
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
   std::uint64_t idle_banks_ = 0;      // bit b: bank b has no current request
-  std::uint64_t queued_banks_ = 0;    // bit b: bank_queue_[b] is not empty
+  std::uint64_t queued_banks_ = 0;    // bit b: bank b's queue is not empty
   // Entries before the head are taken; the vector is compacted now and then (pop_front).
   std::size_t arrivals_head_ = 0;
   std::uint32_t held_ = 0;
