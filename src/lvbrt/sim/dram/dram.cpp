@@ -79,6 +79,7 @@ Dram::Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, co
     channel_next_.push_back(ch.next_active());
     next_ = std::min(next_, ch.next_active());
   }
+  refusing_.assign((channels_.size() + 63) / 64, 0);
   const std::size_t group = DramChannel::kBankGroup;
   channel_next_.resize((channels_.size() + group - 1) / group * group, kNever);
 }
@@ -104,6 +105,7 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
   if (channels_[ch].can_accept()) return true;
   if (client < clients_.size()) {
     refused_[ch * client_words_ + client / 64] |= std::uint64_t{1} << (client % 64);
+    refusing_[ch / 64] |= std::uint64_t{1} << (ch % 64);
   }
   return false;
 }
@@ -140,10 +142,13 @@ void Dram::tick(Cycle now) {
     } else {
       due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
     }
-    std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
+    const std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
     freed = freed || freed_here != 0;
-    for (; freed_here != 0; freed_here &= freed_here - 1) {
-      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(freed_here));
+    std::uint64_t& refusing = refusing_[base / 64];
+    std::uint64_t to_tell = freed_here & refusing;
+    refusing &= ~to_tell;
+    for (; to_tell != 0; to_tell &= to_tell - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(to_tell));
       for (std::size_t w = 0; w < client_words_; ++w) {
         std::uint64_t& waiting = refused_[i * client_words_ + w];
         to_notify_[w] |= waiting;

@@ -68,6 +68,9 @@ class Dram final : public Component, public MemoryPort {
   // bound to be refused are gone. This holds when the DRAM ticks after its clients in a time
   // step (MemorySystem's order; memory_system.cpp says why).
   std::vector<std::uint64_t> refused_;
+  // Bit i % 64 of word i / 64: channel i has refused clients waiting, so a free there has
+  // clients to tell (most frees have none).
+  std::vector<std::uint64_t> refusing_;
   std::vector<std::uint64_t> to_notify_;  // the clients to tell in this tick (client_words_ words)
   std::size_t client_words_ = 0;
   std::vector<DramCompletion> done_;  // this tick's announcements, in channel order
