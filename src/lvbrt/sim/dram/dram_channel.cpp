@@ -236,7 +236,7 @@ void DramChannel::assign_waiting_requests() {
 // move the completion (refresh, later commands and the queue touch only requests still
 // held), so the request is handed over now with its completion cycle, and its latency, a
 // sum in the histogram, is counted now.
-[[gnu::always_inline]] inline void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline bool DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
@@ -252,7 +252,7 @@ void DramChannel::assign_waiting_requests() {
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;
   log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
-  if (--r.atoms_left != 0) return;  // the bank's next step (the next column) is unchanged
+  if (--r.atoms_left != 0) return false;  // the bank's next step (the next column) is unchanged
   const Cycle completes = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
   stats_.latency->add(completes - r.arrival);
   done.push_back({r.id, r.client, completes});
@@ -260,6 +260,7 @@ void DramChannel::assign_waiting_requests() {
   bank.current = -1;
   update_bank(b);
   --held_;
+  return true;
 }
 
 // All-bank refresh (off by default): once due, stop new row and column work, close every
@@ -311,8 +312,7 @@ void DramChannel::refresh_step(Cycle c) {
   bool freed = false;
   if (column_legal) {
     const std::uint32_t b = first_from_prio(column_legal);
-    freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
-    column(c, b, done);
+    freed = column(c, b, done);
     cmd_ok_ = c + 1;
     from_prio_ = (~std::uint64_t{0} << b) << 1;
     if (freed) assign_idle_banks();

@@ -111,7 +111,7 @@ class DramChannel {
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
   void assign_idle_banks();        // assign_waiting_requests() when an idle bank has some
   void assign_waiting_requests();
-  void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
+  bool column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);  // true: the request left
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
   void set_next_command(Cycle n);  // next_command_ = n and the next_issue_ that follows
