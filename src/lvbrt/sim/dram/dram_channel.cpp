@@ -228,7 +228,7 @@ void DramChannel::assign_waiting_requests() {
     ++*stats_.precharges;
   }
   update_bank(b);
-  log(c, cmd, b, row, bank.current >= 0 ? slots_[static_cast<std::size_t>(bank.current)].id : 0);
+  log(c, cmd, b, row, bank.current);
 }
 
 // A column command moves one atom; the request leaves the queue with its last one and its
@@ -251,7 +251,7 @@ void DramChannel::assign_waiting_requests() {
   }
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;
-  log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
+  log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, bank.current);
   if (--r.atoms_left != 0) return false;  // the bank's next step (the next column) is unchanged
   const Cycle completes = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
   stats_.latency->add(completes - r.arrival);
@@ -282,7 +282,7 @@ void DramChannel::refresh_step(Cycle c) {
   for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
   for (std::uint32_t b = 0; b < banks_.size(); ++b) update_bank(b);
   ++*stats_.refreshes;
-  log(c, DramCommand::kRefresh, 0, 0, 0);
+  log(c, DramCommand::kRefresh, 0, 0, -1);
   cmd_ok_ = c + 1;
   refresh_due_ += t_.tREFI;
 }

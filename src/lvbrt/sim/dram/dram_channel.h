@@ -120,9 +120,10 @@ class DramChannel {
   void refresh_next_command();  // plan_commands() after a state change
   void plan_assignments();      // the same after only assign_idle_banks() changed the channel
   void refresh_step(Cycle c);
-  // Inline, so a command computes the record's fields only when a log is set.
-  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
-    if (log_) log_->push_back({c, cmd, bank, row, id});
+  // Inline, and given the request's slot (-1: none), so a command reads the request's id only
+  // when a log is set.
+  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, int slot) {
+    if (log_) log_->push_back({c, cmd, bank, row, slot >= 0 ? slots_[static_cast<std::size_t>(slot)].id : 0});
   }
 
   const DramTiming t_;
