@@ -52,7 +52,8 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       banks_(config.timing.nbk),
       bank_ready_(config.timing.nbk, kNever),
       bank_step_(config.timing.nbk, kStepActivate),
-      command_ok_(padded_to_group(config.timing.nbk), kNever),
+      padded_banks_(padded_to_group(config.timing.nbk)),
+      command_ok_(padded_banks_, kNever),
       all_banks_(config.timing.nbk == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << config.timing.nbk) - 1) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   idle_banks_ = all_banks_;
@@ -186,7 +187,7 @@ void DramChannel::assign_waiting_requests() {
 [[gnu::always_inline]] inline void DramChannel::plan_commands() {
   plan_stale_banks();
   Cycle n = kNever;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+  for (std::size_t g = 0; g < padded_banks_; g += kBankGroup)
     for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
   set_next_command(n);
 }
@@ -299,7 +300,7 @@ void DramChannel::refresh_step(Cycle c) {
   // branches and the first at or after the round-robin start wins. The channel was planned
   // after the last change, so command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
+  for (std::size_t g = 0; g < padded_banks_; g += kBankGroup) {
     std::uint64_t group = 0;
     for (std::size_t k = 0; k < kBankGroup; ++k) group |= std::uint64_t{command_ok_[g + k] <= c} << k;
     legal_now |= group << g;

@@ -149,6 +149,7 @@ class DramChannel {
   // that command's step.
   std::vector<Cycle> bank_ready_;
   std::vector<std::uint8_t> bank_step_;
+  std::size_t padded_banks_;  // command_ok_.size(), kept: the scans' bound is then one load
   // Per bank, from the last plan_commands(): the earliest cycle its next command is legal at
   // bank and channel level, max(bank_ready_, the step's channel limit); kNever when idle.
   // Padded with kNever to whole kBankGroups: a padding entry is never legal and never the
