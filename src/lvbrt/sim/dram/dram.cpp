@@ -82,6 +82,8 @@ Dram::Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, co
   refusing_.assign((channels_.size() + 63) / 64, 0);
   const std::size_t group = DramChannel::kBankGroup;
   channel_next_.resize((channels_.size() + group - 1) / group * group, kNever);
+  channel_count_ = channels_.size();
+  padded_channels_ = channel_next_.size();
 }
 
 Dram::~Dram() = default;
@@ -129,11 +131,11 @@ void Dram::tick(Cycle now) {
   // The due channels in index order, as the per-channel test did: a channel's next_active()
   // changes only by its own tick and by enqueue, both mirrored into channel_next_. Its
   // padding (kNever) is never due and never the minimum.
-  const std::size_t n = channels_.size();
+  const std::size_t n = channel_count_;
   for (std::size_t base = 0; base < n; base += 64) {
     std::uint64_t due = 0;
     if (skip_idle()) {
-      const std::size_t end = std::min(channel_next_.size(), base + 64);
+      const std::size_t end = std::min(padded_channels_, base + 64);
       for (std::size_t g = base; g < end; g += kGroup) {  // a group's bits with constant shifts, then placed
         std::uint64_t group = 0;
         for (std::size_t k = 0; k < kGroup; ++k) group |= std::uint64_t{channel_next_[g + k] <= now} << k;
@@ -157,7 +159,7 @@ void Dram::tick(Cycle now) {
     }
   }
   Cycle next = kNever;
-  for (std::size_t g = 0; g < channel_next_.size(); g += kGroup)
+  for (std::size_t g = 0; g < padded_channels_; g += kGroup)
     for (std::size_t k = 0; k < kGroup; ++k) next = std::min(next, channel_next_[g + k]);
   next_ = next;
   // Completions are announced at the last column command, with their future completion

@@ -59,6 +59,8 @@ class Dram final : public Component, public MemoryPort {
   // one branch-free pass instead of a mispredicted test per channel. Padded with kNever to
   // whole groups of DramChannel::kBankGroup, so the passes have fixed-width inner loops.
   std::vector<Cycle> channel_next_;
+  // channels_.size() and channel_next_.size(), kept: the tick's bounds are then one load each.
+  std::size_t channel_count_ = 0, padded_channels_ = 0;
   std::vector<MemoryClient*> clients_;
   // Per channel, the clients it refused that wait for on_space: client_words_ words of bits,
   // bit c for client c. Only a slot freed in the channel that refused a client can turn its
