@@ -79,8 +79,11 @@ Dram::Dram(const DramConfig& config, ClockDomain clock, StatsRegistry& stats, co
     channel_next_.push_back(ch.next_active());
     next_ = std::min(next_, ch.next_active());
   }
+  refusing_.assign((channels_.size() + 63) / 64, 0);
   const std::size_t group = DramChannel::kBankGroup;
   channel_next_.resize((channels_.size() + group - 1) / group * group, kNever);
+  channel_count_ = channels_.size();
+  padded_channels_ = channel_next_.size();
 }
 
 Dram::~Dram() = default;
@@ -104,6 +107,7 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
   if (channels_[ch].can_accept()) return true;
   if (client < clients_.size()) {
     refused_[ch * client_words_ + client / 64] |= std::uint64_t{1} << (client % 64);
+    refusing_[ch / 64] |= std::uint64_t{1} << (ch % 64);
   }
   return false;
 }
@@ -111,10 +115,14 @@ bool Dram::can_accept(std::uint64_t addr, std::uint16_t client) {
 void Dram::enqueue(const MemRequest& r, Ps now) {
   const DramLocation loc = map_.decode(r.addr);
   const Cycle visible = clock().cycle_after(now);
-  channels_[loc.channel].enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible);
-  channel_next_[loc.channel] = channels_[loc.channel].next_active();
-  next_ = std::min(next_, visible);
-  wake(visible);
+  DramChannel& ch = channels_[loc.channel];
+  ch.enqueue(r.id, r.client, loc.bank, loc.row, r.bytes, r.write, visible, skip_idle());
+  // The channel is due at `visible` or earlier, or (a request it queued at once) when it was
+  // due before.
+  const Cycle due = ch.next_active();
+  channel_next_[loc.channel] = due;
+  next_ = std::min(next_, due);
+  if (due <= visible) wake(visible);
 }
 
 void Dram::tick(Cycle now) {
@@ -123,11 +131,11 @@ void Dram::tick(Cycle now) {
   // The due channels in index order, as the per-channel test did: a channel's next_active()
   // changes only by its own tick and by enqueue, both mirrored into channel_next_. Its
   // padding (kNever) is never due and never the minimum.
-  const std::size_t n = channels_.size();
+  const std::size_t n = channel_count_;
   for (std::size_t base = 0; base < n; base += 64) {
     std::uint64_t due = 0;
     if (skip_idle()) {
-      const std::size_t end = std::min(channel_next_.size(), base + 64);
+      const std::size_t end = std::min(padded_channels_, base + 64);
       for (std::size_t g = base; g < end; g += kGroup) {  // a group's bits with constant shifts, then placed
         std::uint64_t group = 0;
         for (std::size_t k = 0; k < kGroup; ++k) group |= std::uint64_t{channel_next_[g + k] <= now} << k;
@@ -136,10 +144,13 @@ void Dram::tick(Cycle now) {
     } else {
       due = n - base >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (n - base)) - 1;
     }
-    std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
+    const std::uint64_t freed_here = DramChannel::tick_due(&channels_[base], due, now, done_, &channel_next_[base]);
     freed = freed || freed_here != 0;
-    for (; freed_here != 0; freed_here &= freed_here - 1) {
-      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(freed_here));
+    std::uint64_t& refusing = refusing_[base / 64];
+    std::uint64_t to_tell = freed_here & refusing;
+    refusing &= ~to_tell;
+    for (; to_tell != 0; to_tell &= to_tell - 1) {
+      const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(to_tell));
       for (std::size_t w = 0; w < client_words_; ++w) {
         std::uint64_t& waiting = refused_[i * client_words_ + w];
         to_notify_[w] |= waiting;
@@ -148,7 +159,7 @@ void Dram::tick(Cycle now) {
     }
   }
   Cycle next = kNever;
-  for (std::size_t g = 0; g < channel_next_.size(); g += kGroup)
+  for (std::size_t g = 0; g < padded_channels_; g += kGroup)
     for (std::size_t k = 0; k < kGroup; ++k) next = std::min(next, channel_next_[g + k]);
   next_ = next;
   // Completions are announced at the last column command, with their future completion

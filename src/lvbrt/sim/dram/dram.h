@@ -59,6 +59,8 @@ class Dram final : public Component, public MemoryPort {
   // one branch-free pass instead of a mispredicted test per channel. Padded with kNever to
   // whole groups of DramChannel::kBankGroup, so the passes have fixed-width inner loops.
   std::vector<Cycle> channel_next_;
+  // channels_.size() and channel_next_.size(), kept: the tick's bounds are then one load each.
+  std::size_t channel_count_ = 0, padded_channels_ = 0;
   std::vector<MemoryClient*> clients_;
   // Per channel, the clients it refused that wait for on_space: client_words_ words of bits,
   // bit c for client c. Only a slot freed in the channel that refused a client can turn its
@@ -68,6 +70,9 @@ class Dram final : public Component, public MemoryPort {
   // bound to be refused are gone. This holds when the DRAM ticks after its clients in a time
   // step (MemorySystem's order; memory_system.cpp says why).
   std::vector<std::uint64_t> refused_;
+  // Bit i % 64 of word i / 64: channel i has refused clients waiting, so a free there has
+  // clients to tell (most frees have none).
+  std::vector<std::uint64_t> refusing_;
   std::vector<std::uint64_t> to_notify_;  // the clients to tell in this tick (client_words_ words)
   std::size_t client_words_ = 0;
   std::vector<DramCompletion> done_;  // this tick's announcements, in channel order

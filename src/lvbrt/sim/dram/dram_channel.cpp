@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <span>
 
 namespace lvbrt::sim {
 namespace {
@@ -51,12 +52,14 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
       banks_(config.timing.nbk),
       bank_ready_(config.timing.nbk, kNever),
       bank_step_(config.timing.nbk, kStepActivate),
-      command_ok_(padded_to_group(config.timing.nbk), kNever),
+      padded_banks_(padded_to_group(config.timing.nbk)),
+      command_ok_(padded_banks_, kNever),
       all_banks_(config.timing.nbk == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << config.timing.nbk) - 1) {
   for (int i = static_cast<int>(capacity_) - 1; i >= 0; --i) free_.push_back(i);
   idle_banks_ = all_banks_;
   arrivals_.reserve(capacity_);
   bank_queue_.resize(config.timing.nbk);
+  bank_queue_head_.assign(config.timing.nbk, 0);
   if (config.refresh) refresh_due_ = t_.tREFI, next_ = refresh_due_;
   plan_commands();
 }
@@ -72,15 +75,7 @@ void DramChannel::accept_arrivals(Cycle c) {
   std::size_t n = arrivals_head_;
   while (n < arrivals_.size() && slots_[static_cast<std::size_t>(arrivals_[n])].arrival <= c) ++n;
   if (n == arrivals_head_) return;
-  for (std::size_t i = arrivals_head_; i < n; ++i) {
-    const int s = arrivals_[i];
-    Request& r = slots_[static_cast<std::size_t>(s)];
-    bank_queue_[r.bank].push_back({r.row, s});
-    queued_banks_ |= std::uint64_t{1} << r.bank;
-    r.older = newest_;
-    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
-    newest_ = s;
-  }
+  for (std::size_t i = arrivals_head_; i < n; ++i) queue_visible(arrivals_[i]);
   arrivals_head_ = n;
   pop_front_done(arrivals_, arrivals_head_);
   next_arrival_ = arrivals_head_ != arrivals_.size() ? slots_[static_cast<std::size_t>(arrivals_[arrivals_head_])].arrival : kNever;
@@ -106,16 +101,22 @@ void DramChannel::assign_waiting_requests() {
     for (; candidates != 0; candidates &= candidates - 1) {
       const auto b = static_cast<std::uint32_t>(std::countr_zero(candidates));
       Bank& bank = banks_[b];
-      std::vector<QueuedRequest>& waiting = bank_queue_[b];
-      assert(bank.current < 0 && !waiting.empty());
+      std::vector<QueuedRequest>& queue = bank_queue_[b];
+      std::size_t& head = bank_queue_head_[b];
+      assert(bank.current < 0 && head < queue.size());
+      const std::span<QueuedRequest> waiting(queue.data() + head, queue.size() - head);
       const int k = scheduler_.pick(waiting, bank.open_row, slots_[static_cast<std::size_t>(oldest_)].bank == b);
       if (k < 0) {
         left_idle = true;
         continue;
       }
       const int s = waiting[static_cast<std::size_t>(k)].slot;
-      waiting.erase(waiting.begin() + k);
-      if (waiting.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
+      // The ones before it move up one (FR-FCFS takes the first to the open row, usually
+      // near the front), so the queue keeps its order.
+      for (std::size_t i = static_cast<std::size_t>(k); i != 0; --i) waiting[i] = waiting[i - 1];
+      ++head;
+      pop_front_done(queue, head);
+      if (queue.empty()) queued_banks_ &= ~(std::uint64_t{1} << b);
       bank.current = s;
       const Request& r = slots_[static_cast<std::size_t>(s)];
       (r.older >= 0 ? slots_[static_cast<std::size_t>(r.older)].newer : oldest_) = r.newer;
@@ -186,7 +187,7 @@ void DramChannel::assign_waiting_requests() {
 [[gnu::always_inline]] inline void DramChannel::plan_commands() {
   plan_stale_banks();
   Cycle n = kNever;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup)
+  for (std::size_t g = 0; g < padded_banks_; g += kBankGroup)
     for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
   set_next_command(n);
 }
@@ -228,7 +229,7 @@ void DramChannel::assign_waiting_requests() {
     ++*stats_.precharges;
   }
   update_bank(b);
-  log(c, cmd, b, row, bank.current >= 0 ? slots_[static_cast<std::size_t>(bank.current)].id : 0);
+  log(c, cmd, b, row, bank.current);
 }
 
 // A column command moves one atom; the request leaves the queue with its last one and its
@@ -236,7 +237,7 @@ void DramChannel::assign_waiting_requests() {
 // move the completion (refresh, later commands and the queue touch only requests still
 // held), so the request is handed over now with its completion cycle, and its latency, a
 // sum in the histogram, is counted now.
-[[gnu::always_inline]] inline void DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
+[[gnu::always_inline]] inline bool DramChannel::column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done) {
   Bank& bank = banks_[b];
   Request& r = slots_[static_cast<std::size_t>(bank.current)];
   stale_banks_ |= column_banks_;  // the channel's column limits move even when no bank's step does
@@ -251,8 +252,8 @@ void DramChannel::assign_waiting_requests() {
   }
   *stats_.bytes += atom_bytes_;
   *stats_.bus_busy_cycles += d_.burst_cycles;
-  log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, r.id);
-  if (--r.atoms_left != 0) return;  // the bank's next step (the next column) is unchanged
+  log(c, r.write ? DramCommand::kWrite : DramCommand::kRead, b, r.row, bank.current);
+  if (--r.atoms_left != 0) return false;  // the bank's next step (the next column) is unchanged
   const Cycle completes = c + (r.write ? t_.WL : t_.CL) + d_.burst_cycles + extra_latency_;
   stats_.latency->add(completes - r.arrival);
   done.push_back({r.id, r.client, completes});
@@ -260,6 +261,7 @@ void DramChannel::assign_waiting_requests() {
   bank.current = -1;
   update_bank(b);
   --held_;
+  return true;
 }
 
 // All-bank refresh (off by default): once due, stop new row and column work, close every
@@ -281,7 +283,7 @@ void DramChannel::refresh_step(Cycle c) {
   for (Bank& bank : banks_) bank.act_ok = c + t_.tRFC;
   for (std::uint32_t b = 0; b < banks_.size(); ++b) update_bank(b);
   ++*stats_.refreshes;
-  log(c, DramCommand::kRefresh, 0, 0, 0);
+  log(c, DramCommand::kRefresh, 0, 0, -1);
   cmd_ok_ = c + 1;
   refresh_due_ += t_.tREFI;
 }
@@ -298,7 +300,7 @@ void DramChannel::refresh_step(Cycle c) {
   // branches and the first at or after the round-robin start wins. The channel was planned
   // after the last change, so command_ok_ is current (plan_commands()).
   std::uint64_t legal_now = 0;
-  for (std::size_t g = 0; g < command_ok_.size(); g += kBankGroup) {
+  for (std::size_t g = 0; g < padded_banks_; g += kBankGroup) {
     std::uint64_t group = 0;
     for (std::size_t k = 0; k < kBankGroup; ++k) group |= std::uint64_t{command_ok_[g + k] <= c} << k;
     legal_now |= group << g;
@@ -311,8 +313,7 @@ void DramChannel::refresh_step(Cycle c) {
   bool freed = false;
   if (column_legal) {
     const std::uint32_t b = first_from_prio(column_legal);
-    freed = slots_[static_cast<std::size_t>(banks_[b].current)].atoms_left == 1;
-    column(c, b, done);
+    freed = column(c, b, done);
     cmd_ok_ = c + 1;
     from_prio_ = (~std::uint64_t{0} << b) << 1;
     if (freed) assign_idle_banks();

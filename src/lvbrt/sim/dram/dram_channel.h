@@ -56,9 +56,11 @@ class DramChannel {
   /// Room for another request (the queue holds requests until their last column command).
   bool can_accept() const { return held_ < capacity_; }
   /// A request decoded to this channel (bank and row of its DramLocation), visible from cycle
-  /// `visible`.
+  /// `visible`. `ticked_when_due`: the channel is ticked only in the cycles its next_active()
+  /// names (the facade's skip mode), which lets a request the channel could not see before its
+  /// next tick anyway be queued at once (see the definition).
   void enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row, std::uint32_t bytes,
-               bool write, Cycle visible);
+               bool write, Cycle visible, bool ticked_when_due);
 
   /// Does cycle c's work in channels[i] for each bit i of `due`, in index order, and writes
   /// each one's next_active() to next[i]. A request whose last column command issues in c is
@@ -97,10 +99,19 @@ class DramChannel {
   bool tick(Cycle c, std::vector<DramCompletion>& done);  // one channel's part of tick_due(); true: freed
   // The two parts of a tick; each ends with the channel planned.
   void accept_arrivals(Cycle c);
+  // Slot s joins its bank's queue and the arrival order (inline: enqueue() calls it).
+  void queue_visible(int s) {
+    Request& r = slots_[static_cast<std::size_t>(s)];
+    bank_queue_[r.bank].push_back({r.row, s});
+    queued_banks_ |= std::uint64_t{1} << r.bank;
+    r.older = newest_;
+    (newest_ >= 0 ? slots_[static_cast<std::size_t>(newest_)].newer : oldest_) = s;
+    newest_ = s;
+  }
   bool issue(Cycle c, std::vector<DramCompletion>& done);  // at most one command; true when a slot was freed
   void assign_idle_banks();        // assign_waiting_requests() when an idle bank has some
   void assign_waiting_requests();
-  void column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);
+  bool column(Cycle c, std::uint32_t b, std::vector<DramCompletion>& done);  // true: the request left
   void row_command(Cycle c, std::uint32_t b, DramCommand cmd, std::uint32_t row);
   void update_bank(std::uint32_t b);  // recomputes bank b's cached step and bank-level cycle
   void set_next_command(Cycle n);  // next_command_ = n and the next_issue_ that follows
@@ -109,9 +120,10 @@ class DramChannel {
   void refresh_next_command();  // plan_commands() after a state change
   void plan_assignments();      // the same after only assign_idle_banks() changed the channel
   void refresh_step(Cycle c);
-  // Inline, so a command computes the record's fields only when a log is set.
-  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, std::uint64_t id) {
-    if (log_) log_->push_back({c, cmd, bank, row, id});
+  // Inline, and given the request's slot (-1: none), so a command reads the request's id only
+  // when a log is set.
+  void log(Cycle c, DramCommand cmd, std::uint32_t bank, std::uint32_t row, int slot) {
+    if (log_) log_->push_back({c, cmd, bank, row, slot >= 0 ? slots_[static_cast<std::size_t>(slot)].id : 0});
   }
 
   const DramTiming t_;
@@ -126,7 +138,10 @@ class DramChannel {
   // Visible, unassigned requests: per bank oldest first (what the scheduler sees), and all of
   // them in arrival order as a list through Request::older/newer (the channel's oldest is
   // the head, for FCFS), so taking one moves no other.
+  // A bank's queue starts at its head index (taking the oldest only moves the head; taking
+  // another moves the ones before it), compacted with pop_front_done().
   std::vector<std::vector<QueuedRequest>> bank_queue_;
+  std::vector<std::size_t> bank_queue_head_;
   int oldest_ = -1, newest_ = -1;
   std::vector<Bank> banks_;
   // Per bank, kept in step with banks_ so the per-tick scans read two small arrays: the
@@ -134,6 +149,7 @@ class DramChannel {
   // that command's step.
   std::vector<Cycle> bank_ready_;
   std::vector<std::uint8_t> bank_step_;
+  std::size_t padded_banks_;  // command_ok_.size(), kept: the scans' bound is then one load
   // Per bank, from the last plan_commands(): the earliest cycle its next command is legal at
   // bank and channel level, max(bank_ready_, the step's channel limit); kNever when idle.
   // Padded with kNever to whole kBankGroups: a padding entry is never legal and never the
@@ -142,7 +158,7 @@ class DramChannel {
   std::uint64_t all_banks_;           // bits 0 .. nbk - 1
   std::uint64_t column_banks_ = 0;    // bit b: bank b's next command is a RD or WR
   std::uint64_t idle_banks_ = 0;      // bit b: bank b has no current request
-  std::uint64_t queued_banks_ = 0;    // bit b: bank_queue_[b] is not empty
+  std::uint64_t queued_banks_ = 0;    // bit b: bank b's queue is not empty
   // Entries before the head are taken; the vector is compacted now and then (pop_front).
   std::size_t arrivals_head_ = 0;
   std::uint32_t held_ = 0;
@@ -174,15 +190,25 @@ class DramChannel {
 
 // enqueue() is inline: a few stores the facade would otherwise call for.
 inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::uint32_t bank, std::uint32_t row,
-                                 std::uint32_t bytes, bool write, Cycle visible) {
+                                 std::uint32_t bytes, bool write, Cycle visible, bool ticked_when_due) {
   assert(can_accept());
   const int s = free_.back();
   free_.pop_back();
   const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
   slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
+  ++held_;
+  // Queued at once when its bank is busy, no tick comes before `visible` (next_ >= visible)
+  // and no earlier arrival waits: the tick at `visible` would only have queued it (a busy
+  // bank is assigned nothing), and any arrival after it that cycle still queues behind it, so
+  // the first tick at or after `visible` finds the queues as before. That tick would change
+  // nothing else, so the channel is not ticked for it. (A request to an idle bank waits for
+  // its tick: a request arriving with it may be the one the scheduler picks.)
+  if (ticked_when_due && next_ >= visible && arrivals_head_ == arrivals_.size() && !(idle_banks_ >> bank & 1)) {
+    queue_visible(s);
+    return;
+  }
   arrivals_.push_back(s);
   next_arrival_ = std::min(next_arrival_, visible);  // the head's: visible cycles never decrease
-  ++held_;
   next_ = std::min(next_, visible);
 }
 
