@@ -208,6 +208,46 @@ TEST(Rab, JoiningTheMissedRowInOneCallEqualsSingleLookups) {
   }
 }
 
+// A lookup of a line whose row is replaying, after the line was evicted again: it joins that
+// row (MergedMiss, no new request) and is replayed right behind the row's last waiter, which
+// moves the row's end and so the start of the next filled row. One set of two ways: lines
+// A, B, C; A's row of four replays from cycle 10 (answers 11..14), B and C fill at 11 and 12,
+// and C evicts A (the least recently used) while A's row still replays.
+TEST(Rab, JoiningTheReplayingRowOfAnEvictedLineGoesBehindItsLastWaiter) {
+  L1Config cfg = small_l1(4, 5);  // room for the joining fifth requester
+  cfg.geometry = {128, 2, 64, 0, 1};
+  StatsRegistry stats;
+  L1Cache l1("l1", ClockDomain(1000), cfg, CacheCounters::registered(stats, "l1.t"));
+  const std::uint64_t a = 0x1000, b = 0x2000, c = 0x3000;
+  for (std::uint32_t t = 0; t < 4; ++t) ASSERT_EQ(l1.access(a + 8 * t, t, t), t == 0 ? AccessResult::kMiss : AccessResult::kMergedMiss);
+  ASSERT_EQ(l1.access(b, 4, 4), AccessResult::kMiss);
+  ASSERT_EQ(l1.access(c, 5, 5), AccessResult::kMiss);
+  ASSERT_EQ(l1.requests().size(), 3u);
+  l1.fills().push_ready(10, a / 64);
+  l1.fills().push_ready(11, b / 64);
+  l1.fills().push_ready(12, c / 64);
+  for (Cycle now = 10; now <= 12; ++now) l1.tick(now);
+  ASSERT_FALSE(l1.contains(a)) << "C evicted A";
+  EXPECT_EQ(l1.access(a, 6, 12), AccessResult::kMergedMiss);
+  EXPECT_EQ(l1.requests().size(), 3u) << "the join sends no request";
+  for (Cycle now = 13; now <= 15; ++now) l1.tick(now);
+  // Answers: A's row 11..14, the joined token at 15, then B's row at 16 (it starts at the
+  // moved row end's next cycle, 15, its token a cycle later) and C's at 17.
+  const std::vector<std::pair<Cycle, ParkedRun>> expected{
+      {11, {0, 4, 0}}, {15, {6, 1, 12}}, {16, {4, 1, 4}}, {17, {5, 1, 5}}};
+  for (const auto& [ready, run] : expected) {
+    ASSERT_FALSE(l1.responses().empty());
+    EXPECT_EQ(l1.responses().next_ready(), ready);
+    const ParkedRun got = l1.responses().pop();
+    EXPECT_EQ(got.token, run.token);
+    EXPECT_EQ(got.count, run.count);
+    EXPECT_EQ(got.parked, run.parked);
+  }
+  EXPECT_TRUE(l1.responses().empty());
+  EXPECT_EQ(stats.value("l1.t.replays"), 7u);
+  EXPECT_EQ(stats.value("l1.t.merged_misses"), 4u);
+}
+
 // An L1 ticked late by its owner (catch_up before each use, a visit at owner_visit()) must
 // give what the engine's ticks give when the L1 ticks before its owner in each cycle: the
 // same answers in the same cycles, the same requests below, the same counters. The script

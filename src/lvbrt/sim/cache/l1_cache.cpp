@@ -72,20 +72,16 @@ AccessResult L1Cache::look_up(std::uint64_t line, std::uint32_t token, Cycle now
   }
   int row = rab_.find(line);
   if (row >= 0) {
+    if (!park(row, token, now, 1)) return stall(now);
+    ++*c_.accesses, ++*c_.merged_misses;
     // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
     // is replayed right after the row's last queued one, which moves the row's end. Its
-    // waiters were all queued when it started, so it parks none.
+    // earlier waiters were all queued when it started, so the new one is its only run.
     if (row == replaying_) {
-      std::uint32_t& parked = row_parked_[static_cast<std::size_t>(row)];
-      if (parked == rays_per_row_) return stall(now);
-      ++parked;
       ++replay_end_;
-      responses_.push_ready(replay_end_ + 1, {token, 1, now});
+      responses_.push_ready(replay_end_ + 1, rab_.pop_waiter(row));
       ++*c_.replays;
-    } else if (!park(row, token, now, 1)) {
-      return stall(now);
     }
-    ++*c_.accesses, ++*c_.merged_misses;
     return AccessResult::kMergedMiss;
   }
   return allocate_row(line, token, now);

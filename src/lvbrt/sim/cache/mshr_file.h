@@ -92,7 +92,6 @@ class BasicMshrFile {
   bool full() const { return free_count_ == 0; }
   std::size_t in_use() const { return entries_.size() - free_count_; }
   std::size_t entries() const { return entries_.size(); }
-  std::uint32_t waiters_per_entry() const { return per_; }
 
  private:
   static constexpr std::uint64_t kFree = ~std::uint64_t{0};

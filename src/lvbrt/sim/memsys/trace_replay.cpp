@@ -115,19 +115,20 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 }
 
 void TraceReplay::visit(std::size_t r, Cycle now) {
+  L1Cache& l1 = *l1_[r];
   // The requester's L1 first: its ticks in a cycle come before its owner's work. Under
   // --no-skip it is ticked every cycle, as the engine ticks every component.
   if (skip_idle())
-    l1_[r]->catch_up(now);
+    l1.catch_up(now);
   else
-    l1_[r]->tick(now);
+    l1.tick(now);
   // Retry notices cost no cycle; a replayed answer takes this cycle's slot.
   TimedQueue<std::uint8_t>& retry = *retries_[r];
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
   TimedQueue<ParkedRun>& q = *responses_[r];
   if (!q.ready(now)) {
-    if (!blocked_[r]) issue_run(r, now, l1_[r]->quiet_until(now));
+    if (!blocked_[r]) issue_run(r, now, l1.quiet_until(now));
     return;
   }
   // Answers have priority over new input and are taken one per cycle, so the queued tokens
@@ -150,7 +151,6 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
       for (std::uint32_t i = 0; i < run.count; ++i) record_entry(run.token + i, c + i);
     return Cycle{run.count};
   };
-  L1Cache& l1 = *l1_[r];
   Cycle at = q.take_run(now, answer);
   // The L1's ticks in the run's cycles may queue the next answers (a filled row waiting for
   // this one starts at its end): those ticks are run now, ahead (L1Cache::catch_up has the
