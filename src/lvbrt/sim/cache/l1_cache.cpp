@@ -38,6 +38,7 @@ L1Cache::L1Cache(std::string name, ClockDomain clock, const L1Config& config, Ca
       rab_(config.rab_rows, config.rays_per_row),
       c_(counters),
       tags_(config.geometry.sets(), config.geometry.ways),
+      replay_next_(config.rab_rows, -1),
       config_(config) {
   fills_.set_consumer(this);
 }
@@ -135,7 +136,7 @@ void L1Cache::tick(Cycle now) {
     if (replaying_ < 0)
       start_replay(row, now);
     else
-      replay_.push_back(row);
+      (replay_tail_ >= 0 ? replay_next_[static_cast<std::size_t>(replay_tail_)] : replay_head_) = row, replay_tail_ = row;
   }
   // The replaying row is freed with its last replay and the next filled row starts in the
   // following cycle.
@@ -143,9 +144,12 @@ void L1Cache::tick(Cycle now) {
     rab_.release(replaying_);
     replaying_ = -1;
     notify_retry(now);
-    if (!replay_.empty()) {
-      start_replay(replay_.front(), now + 1);
-      replay_.pop_front();
+    if (replay_head_ >= 0) {
+      const int row = replay_head_;
+      replay_head_ = replay_next_[static_cast<std::size_t>(row)];
+      if (replay_head_ < 0) replay_tail_ = -1;
+      replay_next_[static_cast<std::size_t>(row)] = -1;
+      start_replay(row, now + 1);
     }
   }
 }
@@ -155,7 +159,9 @@ bool L1Cache::busy() const {
 }
 
 void L1Cache::dump(std::ostream& os) const {
-  os << "rab rows " << rab_.in_use() << "/" << rab_.entries() << ", replaying " << replay_.size() + (replaying_ >= 0)
+  std::size_t waiting = 0;
+  for (int row = replay_head_; row >= 0; row = replay_next_[static_cast<std::size_t>(row)]) ++waiting;
+  os << "rab rows " << rab_.in_use() << "/" << rab_.entries() << ", replaying " << waiting + (replaying_ >= 0)
      << ", requests "
      << requests_.size() << ", fills " << fills_.size() << ", responses " << responses_.size()
      << (stalled_ ? ", owner stalled" : "");

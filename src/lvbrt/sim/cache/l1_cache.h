@@ -18,7 +18,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <deque>
 #include <iosfwd>
 #include <vector>
 
@@ -193,7 +192,10 @@ class L1Cache final : public Component {
   BasicMshrFile<ParkedRun> rab_;
   CacheCounters c_;
   TagArray tags_;
-  std::deque<int> replay_;  // filled rows waiting for the replaying one, in fill order
+  // Filled rows waiting for the replaying one, in fill order: a list through the rows (a row
+  // waits at most once), from replay_head_ to replay_tail_ (-1: none).
+  std::vector<int> replay_next_;
+  int replay_head_ = -1, replay_tail_ = -1;
   bool stalled_ = false;
   Cycle stall_since_ = 0;
   L1Config config_;

@@ -213,12 +213,20 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   bool stalled = false;
   Cycle at = from;
   std::uint32_t pos = first;
-  // Once per looked-up entry: 48 requesters read 48 interleaved runs; the hardware prefetcher
-  // does not keep up with that many streams, and the next entry's load was the front end's
-  // main stall.
-  const auto looked_up = [&](std::uint32_t p, AccessResult res) {
+  // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
+  // that many streams, and the next entry's load was the front end's main stall. Entries are
+  // prefetched kPrefetchAhead ahead, once per looked-up entry, or once per host cache line
+  // for a row's joins.
+  constexpr auto kEntriesPerLine = static_cast<std::uint32_t>(64 / sizeof(Pending));
+  const auto prefetch = [&](std::uint32_t p) {
     if (p + kPrefetchAhead < end) __builtin_prefetch(&pending_[p + kPrefetchAhead]);
-    if (options_.record_entries) outcomes_[trace_index_[p]] = res;
+  };
+  // A local, so the joins' loop keeps it in a register (the stores through the L1's counters
+  // could otherwise alias the option).
+  const bool record = options_.record_entries;
+  const auto looked_up = [&](std::uint32_t p, AccessResult res) {
+    prefetch(p);
+    if (record) outcomes_[trace_index_[p]] = res;
   };
   while (pos != end && room != 0) {
     const Pending& e = pending_[pos];
@@ -255,8 +263,10 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
       for (; n < most; ++n) {
         const Pending& next = pending_[pos + n];
         if (next.cycle > at + n || l1.line_of(next.addr) != line) break;
-        looked_up(pos + n, AccessResult::kMergedMiss);
       }
+      for (std::uint32_t k = 0; k < n; k += kEntriesPerLine) prefetch(pos + k);
+      if (record)
+        for (std::uint32_t k = 0; k < n; ++k) outcomes_[trace_index_[pos + k]] = AccessResult::kMergedMiss;
       if (n != 0) {
         l1.join_missed_row(pos, at, n);
         pos += n, at += n, parked += n, room -= n;
