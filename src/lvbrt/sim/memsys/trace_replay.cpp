@@ -114,7 +114,10 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   return std::max(pending_[cursor_[r]].cycle, now + 1);
 }
 
-void TraceReplay::visit(std::size_t r, Cycle now) {
+// visit() and visit_and_reschedule() are inlined into their callers: a visit is the front
+// end's unit of work (about one per filled line), and the calls' saves and reloads of the
+// requester's state were a measurable part of it.
+[[gnu::always_inline]] inline void TraceReplay::visit(std::size_t r, Cycle now) {
   L1Cache& l1 = *l1_[r];
   // The requester's L1 first: its ticks in a cycle come before its owner's work. Under
   // --no-skip it is ticked every cycle, as the engine ticks every component.
@@ -288,21 +291,27 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   last_taken_ = std::max(last_taken_, at - 1);
 }
 
-void TraceReplay::visit_and_reschedule(std::size_t r, Cycle now) {
+[[gnu::always_inline]] inline void TraceReplay::visit_and_reschedule(std::size_t r, Cycle now) {
   visit(r, now);
   due_.set_due(r, std::max(busy_until_[r], std::min({responses_[r]->next_ready(), retries_[r]->next_ready(),
                                                      issue_cycle(r, now), l1_[r]->owner_visit()})));
 }
 
+// Every requester whose key is at or before now (all of them under --no-skip), in index
+// order; not inlined, so the tick's usual path has the one inlined visit.
+[[gnu::noinline]] void TraceReplay::visit_each_due_by(Cycle now) {
+  for (std::size_t r = 0; r < due_.slots(); ++r)
+    if (!skip_idle() || due_.key(r) <= now) visit_and_reschedule(r, now);
+}
+
 void TraceReplay::tick(Cycle now) {
-  const std::size_t n = due_.slots();
   if (!skip_idle()) {
     // Under --no-skip every requester is visited, which checks the due bookkeeping.
-    for (std::size_t r = 0; r < n; ++r) visit_and_reschedule(r, now);
+    visit_each_due_by(now);
   } else {
     // The requesters due now: those whose key is the earliest, when that is now. Keys are
     // never below now here (a visit leaves a later key; on_input is given later cycles), so
-    // the scan below is only a guard for a caller that skipped a due cycle.
+    // the scan is only a guard for a caller that skipped a due cycle.
     const Cycle earliest = due_current_ ? next_due_ : due_.advance();
     if (earliest == now) {
       const std::span<const std::uint64_t> due = due_.due();
@@ -310,8 +319,7 @@ void TraceReplay::tick(Cycle now) {
         for (std::uint64_t bits = due[w]; bits != 0; bits &= bits - 1)
           visit_and_reschedule(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)), now);
     } else if (earliest < now) {
-      for (std::size_t r = 0; r < n; ++r)
-        if (due_.key(r) <= now) visit_and_reschedule(r, now);
+      visit_each_due_by(now);
     }
   }
   Cycle next = next_due_ = due_.advance();
