@@ -130,10 +130,28 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
   TimedQueue<ParkedRun>& q = *responses_[r];
-  if (!q.ready(now)) {
-    if (!blocked_[r]) issue_run(r, now, l1.quiet_until(now));
-    return;
+  // The cycle of the requester's next lookup: now, or the end of the answers taken below.
+  Cycle from = now;
+  if (q.ready(now)) from = take_answers(r, now);
+  // The lookups after a run of answers are issue_run's too when they come before the L1's
+  // next tick: every tick before the run's end has run (quiet > from means the next one is
+  // later), no answer is ready at the run's end (it stopped there) and none can be pushed for
+  // it without a tick; the retry notices ready by then were all queued by ticks that have
+  // run, and the per-cycle requester would have taken them, at no cost, in the run's cycles.
+  // (A lookup in cycle now always may: the L1's ticks for now have run.)
+  const Cycle quiet = l1.quiet_until(now);
+  if (from != now) {
+    if (from >= quiet) return;
+    while (retry.ready(from)) retry.pop(), blocked_[r] = 0;
   }
+  if (!blocked_[r]) issue_run(r, from, quiet);
+}
+
+// A ready run of answers for requester r in cycle now, and the answers that follow it
+// without a gap; returns the cycle after the last one.
+[[gnu::always_inline]] inline Cycle TraceReplay::take_answers(std::size_t r, Cycle now) {
+  L1Cache& l1 = *l1_[r];
+  TimedQueue<ParkedRun>& q = *responses_[r];
   // Answers have priority over new input and are taken one per cycle, so the queued tokens
   // that are ready by their turn (a replayed row: one cycle apart) are answered in the
   // following cycles whatever else happens; take that whole run now, each at its own cycle.
@@ -177,15 +195,7 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   count_answers(answers);
   busy_until_[r] = at;
   last_taken_ = std::max(last_taken_, at - 1);
-  // The lookups after the run are issue_run's too when they come before the L1's next tick:
-  // every tick before `at` has run (quiet > at means the next one is later), no answer is
-  // ready at the run's end (it stopped there) and none can be pushed for it without a tick;
-  // the retry notices ready by then were all queued by ticks that have run, and the
-  // per-cycle requester would have taken them, at no cost, in the run's cycles.
-  const Cycle quiet = l1.quiet_until(now);
-  if (at >= quiet) return;
-  while (retry.ready(at)) retry.pop(), blocked_[r] = 0;
-  if (!blocked_[r]) issue_run(r, at, quiet);
+  return at;
 }
 
 // The requester's next lookups, from cycle `from` on (the visit's cycle now or the end of the
@@ -205,7 +215,7 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 //  * nothing else reads what the run changes before the cycle it belongs to: counters and
 //    the latency histogram are sums, tokens are opaque names, and the L2 sees a request only
 //    from its ready cycle.
-void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
+[[gnu::always_inline]] inline void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
   const TimedQueue<ParkedRun>& q = *responses_[r];
   const std::uint32_t first = cursor_[r], end = end_[r];

@@ -68,6 +68,7 @@ class TraceReplay final : public Component {
   void visit(std::size_t r, Cycle now);        // one requester's work in cycle now
   void visit_and_reschedule(std::size_t r, Cycle now);  // visit, then r's next due cycle
   void visit_each_due_by(Cycle now);  // the slow path of tick()
+  Cycle take_answers(std::size_t r, Cycle now);  // a ready run of answers and those after it; the cycle after them
   void issue_run(std::size_t r, Cycle from, Cycle quiet);  // its lookups from cycle from on that nothing can come between (r not blocked)
   Cycle issue_cycle(std::size_t r, Cycle now) const;  // when r may issue next, kNever if it may not
   void record_answer(std::uint32_t position, Cycle issued, Cycle now);  // one answer's latency and records
