@@ -97,14 +97,16 @@ void TraceReplay::count_answers(std::uint32_t n) {
 
 // Requester `requester`'s L1 got a fill ready at `fill`: its tick then produces the first
 // answers for the cycle after, when the requester must be visited (L1Cache::set_owner).
+// A requester already due by then needs nothing: next_ and this component's time in the
+// engine are never later than the earliest key (each tick leaves next_ at it, and a lowered
+// key lowers both), so its visit comes in time.
 void TraceReplay::on_input(std::uint32_t requester, Cycle fill) {
   const Cycle ready = fill + 1;
+  if (ready >= due_.key(requester)) return;
   wake(ready);
-  if (ready < due_.key(requester)) {
-    due_.set(requester, ready);
-    // A key after the earliest one leaves the earliest key's slots (due()) as they are.
-    if (ready <= next_due_) due_current_ = false;
-  }
+  due_.set(requester, ready);
+  // A key after the earliest one leaves the earliest key's slots (due()) as they are.
+  if (ready <= next_due_) due_current_ = false;
   next_ = std::min(next_, ready);
 }
 
