@@ -2,11 +2,13 @@
 // Miss status holding registers: entries tagged by line, each parking a bounded number of
 // waiters. The L2 uses it as its MSHR file; the L1 uses it as the ray accumulation buffer,
 // whose rows are exactly such entries (tni-simulator.md §3). Entries are found by line
-// through a small chained hash index (at least two buckets per entry, so chains are about
-// one entry long), so a lookup costs the same for 16 RAB rows and 64 L2 MSHRs, and a release
-// only unlinks its entry (an open-addressing index had to shift the rest of the probe run
-// back, the costliest part of every fill). The waiter type is the user's: L1 indices for the
-// L2 (MshrFile), runs of tokens with their park cycles for the RAB.
+// through a small chained hash index, so a lookup costs the same for 16 RAB rows and 64 L2
+// MSHRs, and a release only unlinks its entry (an open-addressing index had to shift the rest
+// of the probe run back, the costliest part of every fill). At least eight buckets per entry:
+// a miss's find walks its bucket's whole chain and a release walks it up to its entry, and
+// with two per entry the L2's file, full most of the time, still had chains to walk on most
+// finds and releases. The waiter type is the user's: L1 indices for the L2 (MshrFile), runs
+// of tokens with their park cycles for the RAB.
 
 #include <cassert>
 #include <cstdint>
@@ -22,7 +24,7 @@ class BasicMshrFile {
       : per_(waiters_per_entry), entries_(entries), waiters_(std::size_t{entries} * waiters_per_entry), free_(entries) {
     for (std::uint32_t i = entries; i-- > 0;) free_[free_count_++] = static_cast<int>(i);
     std::uint32_t index_bits = 1;
-    while ((std::size_t{1} << index_bits) < 2 * std::size_t{entries}) ++index_bits;
+    while ((std::size_t{1} << index_bits) < 8 * std::size_t{entries}) ++index_bits;
     hash_shift_ = 64 - index_bits;
     buckets_.assign(std::size_t{1} << index_bits, -1);
   }
