@@ -113,7 +113,9 @@ void L2Cache::tick(Cycle now) {
     // this return installs it.
     tags_.install_absent(line);
     ++*c_.fills;
-    while (mshr_.waiting(e)) l1s_[mshr_.pop_waiter(e)]->fills().push_ready(now + response_delay_, line);
+    // The waiters are read in place, not popped: the release follows, and the entry's next
+    // allocate() resets them (a fill push only tells the L1's owner, which looks nothing up).
+    for (const std::uint32_t l1 : mshr_.waiters(e)) l1s_[l1]->fills().push_ready(now + response_delay_, line);
     mshr_.release(e);
     note_progress();
     if (blocked_) {

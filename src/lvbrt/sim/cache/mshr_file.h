@@ -71,11 +71,17 @@ class BasicMshrFile {
     --en.count;
     return waiters_[static_cast<std::size_t>(e) * per_ + en.head++];
   }
+  /// The waiters of entry e, oldest first, left parked (for a release that follows: it
+  /// writes nothing a new allocation does not reset).
+  std::span<const Waiter> waiters(int e) const {
+    const Entry& en = entries_[static_cast<std::size_t>(e)];
+    return {&waiters_[static_cast<std::size_t>(e) * per_ + en.head], en.count};
+  }
   /// Removes every waiter of entry e and returns them, oldest first; the span stays valid
   /// until the entry gets a waiter again.
   std::span<const Waiter> take_waiters(int e) {
+    const std::span<const Waiter> out = waiters(e);
     Entry& en = entries_[static_cast<std::size_t>(e)];
-    const std::span<const Waiter> out(&waiters_[static_cast<std::size_t>(e) * per_ + en.head], en.count);
     en.head += en.count;
     en.count = 0;
     return out;
