@@ -36,9 +36,9 @@ TEST(MshrFile, IndexAgreesWithAMapUnderRandomUse) {
   }
 }
 
-// An entry starts with its allocating waiter; waiters come back oldest first; the newest one
-// can be changed in place; an entry parks at most waiters_per_entry, counting the ones taken,
-// until it is released.
+// An entry starts with its allocating waiter; waiters come back oldest first (waiters() leaves
+// them parked, the next allocation resets them); the newest one can be changed in place; an
+// entry parks at most waiters_per_entry, counting the ones taken, until it is released.
 TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
   MshrFile file(2, 4);
   const int e = file.allocate(7, 100);
@@ -49,6 +49,9 @@ TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
   ASSERT_TRUE(file.add_waiter(e, 42));
   EXPECT_EQ(file.waiting(e), 3u);
   EXPECT_EQ(file.pop_waiter(e), 100u);
+  const auto parked = file.waiters(e);
+  EXPECT_EQ(std::vector<std::uint32_t>(parked.begin(), parked.end()), (std::vector<std::uint32_t>{41, 42}));
+  EXPECT_EQ(file.waiting(e), 2u) << "waiters() leaves them parked";
   const auto rest = file.take_waiters(e);
   EXPECT_EQ(std::vector<std::uint32_t>(rest.begin(), rest.end()), (std::vector<std::uint32_t>{41, 42}));
   EXPECT_EQ(file.waiting(e), 0u);
@@ -60,6 +63,7 @@ TEST(MshrFile, WaitersAreParkedInOrderUpToTheEntryBound) {
   file.release(e);
   const int again = file.allocate(8, 0);
   ASSERT_GE(again, 0);
+  EXPECT_EQ(file.waiters(again).size(), 1u) << "an allocation resets the waiters a release left parked";
   for (std::uint32_t w = 1; w < 4; ++w) EXPECT_TRUE(file.add_waiter(again, w));
   EXPECT_FALSE(file.add_waiter(again, 4));
   EXPECT_EQ(file.pop_waiter(again), 0u);
