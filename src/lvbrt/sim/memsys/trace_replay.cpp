@@ -97,14 +97,16 @@ void TraceReplay::count_answers(std::uint32_t n) {
 
 // Requester `requester`'s L1 got a fill ready at `fill`: its tick then produces the first
 // answers for the cycle after, when the requester must be visited (L1Cache::set_owner).
+// A requester already due by then needs nothing: next_ and this component's time in the
+// engine are never later than the earliest key (each tick leaves next_ at it, and a lowered
+// key lowers both), so its visit comes in time.
 void TraceReplay::on_input(std::uint32_t requester, Cycle fill) {
   const Cycle ready = fill + 1;
+  if (ready >= due_.key(requester)) return;
   wake(ready);
-  if (ready < due_.key(requester)) {
-    due_.set(requester, ready);
-    // A key after the earliest one leaves the earliest key's slots (due()) as they are.
-    if (ready <= next_due_) due_current_ = false;
-  }
+  due_.set(requester, ready);
+  // A key after the earliest one leaves the earliest key's slots (due()) as they are.
+  if (ready <= next_due_) due_current_ = false;
   next_ = std::min(next_, ready);
 }
 
@@ -114,7 +116,10 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   return std::max(pending_[cursor_[r]].cycle, now + 1);
 }
 
-void TraceReplay::visit(std::size_t r, Cycle now) {
+// visit() and visit_and_reschedule() are inlined into their callers: a visit is the front
+// end's unit of work (about one per filled line), and the calls' saves and reloads of the
+// requester's state were a measurable part of it.
+[[gnu::always_inline]] inline void TraceReplay::visit(std::size_t r, Cycle now) {
   L1Cache& l1 = *l1_[r];
   // The requester's L1 first: its ticks in a cycle come before its owner's work. Under
   // --no-skip it is ticked every cycle, as the engine ticks every component.
@@ -127,10 +132,28 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   while (retry.ready(now)) retry.pop(), blocked_[r] = 0;
   if (now < busy_until_[r]) return;  // still in a run of answers or lookups taken earlier
   TimedQueue<ParkedRun>& q = *responses_[r];
-  if (!q.ready(now)) {
-    if (!blocked_[r]) issue_run(r, now, l1.quiet_until(now));
-    return;
+  // The cycle of the requester's next lookup: now, or the end of the answers taken below.
+  Cycle from = now;
+  if (q.ready(now)) from = take_answers(r, now);
+  // The lookups after a run of answers are issue_run's too when they come before the L1's
+  // next tick: every tick before the run's end has run (quiet > from means the next one is
+  // later), no answer is ready at the run's end (it stopped there) and none can be pushed for
+  // it without a tick; the retry notices ready by then were all queued by ticks that have
+  // run, and the per-cycle requester would have taken them, at no cost, in the run's cycles.
+  // (A lookup in cycle now always may: the L1's ticks for now have run.)
+  const Cycle quiet = l1.quiet_until(now);
+  if (from != now) {
+    if (from >= quiet) return;
+    while (retry.ready(from)) retry.pop(), blocked_[r] = 0;
   }
+  if (!blocked_[r]) issue_run(r, from, quiet);
+}
+
+// A ready run of answers for requester r in cycle now, and the answers that follow it
+// without a gap; returns the cycle after the last one.
+[[gnu::always_inline]] inline Cycle TraceReplay::take_answers(std::size_t r, Cycle now) {
+  L1Cache& l1 = *l1_[r];
+  TimedQueue<ParkedRun>& q = *responses_[r];
   // Answers have priority over new input and are taken one per cycle, so the queued tokens
   // that are ready by their turn (a replayed row: one cycle apart) are answered in the
   // following cycles whatever else happens; take that whole run now, each at its own cycle.
@@ -174,15 +197,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
   count_answers(answers);
   busy_until_[r] = at;
   last_taken_ = std::max(last_taken_, at - 1);
-  // The lookups after the run are issue_run's too when they come before the L1's next tick:
-  // every tick before `at` has run (quiet > at means the next one is later), no answer is
-  // ready at the run's end (it stopped there) and none can be pushed for it without a tick;
-  // the retry notices ready by then were all queued by ticks that have run, and the
-  // per-cycle requester would have taken them, at no cost, in the run's cycles.
-  const Cycle quiet = l1.quiet_until(now);
-  if (at >= quiet) return;
-  while (retry.ready(at)) retry.pop(), blocked_[r] = 0;
-  if (!blocked_[r]) issue_run(r, at, quiet);
+  return at;
 }
 
 // The requester's next lookups, from cycle `from` on (the visit's cycle now or the end of the
@@ -202,7 +217,7 @@ void TraceReplay::visit(std::size_t r, Cycle now) {
 //  * nothing else reads what the run changes before the cycle it belongs to: counters and
 //    the latency histogram are sums, tokens are opaque names, and the L2 sees a request only
 //    from its ready cycle.
-void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
+[[gnu::always_inline]] inline void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   L1Cache& l1 = *l1_[r];
   const TimedQueue<ParkedRun>& q = *responses_[r];
   const std::uint32_t first = cursor_[r], end = end_[r];
@@ -213,12 +228,20 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   bool stalled = false;
   Cycle at = from;
   std::uint32_t pos = first;
-  // Once per looked-up entry: 48 requesters read 48 interleaved runs; the hardware prefetcher
-  // does not keep up with that many streams, and the next entry's load was the front end's
-  // main stall.
-  const auto looked_up = [&](std::uint32_t p, AccessResult res) {
+  // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
+  // that many streams, and the next entry's load was the front end's main stall. Entries are
+  // prefetched kPrefetchAhead ahead, once per looked-up entry, or once per host cache line
+  // for a row's joins.
+  constexpr auto kEntriesPerLine = static_cast<std::uint32_t>(64 / sizeof(Pending));
+  const auto prefetch = [&](std::uint32_t p) {
     if (p + kPrefetchAhead < end) __builtin_prefetch(&pending_[p + kPrefetchAhead]);
-    if (options_.record_entries) outcomes_[trace_index_[p]] = res;
+  };
+  // A local, so the joins' loop keeps it in a register (the stores through the L1's counters
+  // could otherwise alias the option).
+  const bool record = options_.record_entries;
+  const auto looked_up = [&](std::uint32_t p, AccessResult res) {
+    prefetch(p);
+    if (record) outcomes_[trace_index_[p]] = res;
   };
   while (pos != end && room != 0) {
     const Pending& e = pending_[pos];
@@ -255,8 +278,10 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
       for (; n < most; ++n) {
         const Pending& next = pending_[pos + n];
         if (next.cycle > at + n || l1.line_of(next.addr) != line) break;
-        looked_up(pos + n, AccessResult::kMergedMiss);
       }
+      for (std::uint32_t k = 0; k < n; k += kEntriesPerLine) prefetch(pos + k);
+      if (record)
+        for (std::uint32_t k = 0; k < n; ++k) outcomes_[trace_index_[pos + k]] = AccessResult::kMergedMiss;
       if (n != 0) {
         l1.join_missed_row(pos, at, n);
         pos += n, at += n, parked += n, room -= n;
@@ -278,21 +303,27 @@ void TraceReplay::issue_run(std::size_t r, Cycle from, Cycle quiet) {
   last_taken_ = std::max(last_taken_, at - 1);
 }
 
-void TraceReplay::visit_and_reschedule(std::size_t r, Cycle now) {
+[[gnu::always_inline]] inline void TraceReplay::visit_and_reschedule(std::size_t r, Cycle now) {
   visit(r, now);
   due_.set_due(r, std::max(busy_until_[r], std::min({responses_[r]->next_ready(), retries_[r]->next_ready(),
                                                      issue_cycle(r, now), l1_[r]->owner_visit()})));
 }
 
+// Every requester whose key is at or before now (all of them under --no-skip), in index
+// order; not inlined, so the tick's usual path has the one inlined visit.
+[[gnu::noinline]] void TraceReplay::visit_each_due_by(Cycle now) {
+  for (std::size_t r = 0; r < due_.slots(); ++r)
+    if (!skip_idle() || due_.key(r) <= now) visit_and_reschedule(r, now);
+}
+
 void TraceReplay::tick(Cycle now) {
-  const std::size_t n = due_.slots();
   if (!skip_idle()) {
     // Under --no-skip every requester is visited, which checks the due bookkeeping.
-    for (std::size_t r = 0; r < n; ++r) visit_and_reschedule(r, now);
+    visit_each_due_by(now);
   } else {
     // The requesters due now: those whose key is the earliest, when that is now. Keys are
     // never below now here (a visit leaves a later key; on_input is given later cycles), so
-    // the scan below is only a guard for a caller that skipped a due cycle.
+    // the scan is only a guard for a caller that skipped a due cycle.
     const Cycle earliest = due_current_ ? next_due_ : due_.advance();
     if (earliest == now) {
       const std::span<const std::uint64_t> due = due_.due();
@@ -300,8 +331,7 @@ void TraceReplay::tick(Cycle now) {
         for (std::uint64_t bits = due[w]; bits != 0; bits &= bits - 1)
           visit_and_reschedule(w * 64 + static_cast<std::size_t>(std::countr_zero(bits)), now);
     } else if (earliest < now) {
-      for (std::size_t r = 0; r < n; ++r)
-        if (due_.key(r) <= now) visit_and_reschedule(r, now);
+      visit_each_due_by(now);
     }
   }
   Cycle next = next_due_ = due_.advance();
