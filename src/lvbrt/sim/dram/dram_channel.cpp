@@ -83,12 +83,15 @@ void DramChannel::accept_arrivals(Cycle c) {
   plan_assignments();
 }
 
+// Inlined into its two callers (issue() after a freed slot, accept_arrivals()): it runs for
+// nearly every request, and its call with the register saves cost more than a second copy.
+//
 // Lets the scheduler hand queued requests to idle banks until nothing changes (FCFS may
 // unblock another bank by starting the head). The row outcome is fixed here: the bank's
 // row buffer cannot change before this request's own commands. A bank is shown only its own
 // waiting requests (in arrival order, as the channel-wide queue filtered to the bank), so
 // banks with none waiting are not asked.
-void DramChannel::assign_waiting_requests() {
+[[gnu::always_inline]] inline void DramChannel::assign_waiting_requests() {
   bool left_idle = true;
   while (left_idle && queued_banks_ != 0) {
     // The banks to ask, in bank order. A pass changes only the banks it assigns, so the set
