@@ -31,7 +31,10 @@ class MemoryClient {
   /// write need not come in t order: a client that mixes them must not rely on it.
   virtual void on_complete(std::uint64_t id, Ps t) = 0;
   /// A queue slot freed at time t where can_accept() had returned false to this client (for
-  /// the DRAM: in the channel that refused it); once per refusal, however often refused.
+  /// the DRAM: in the channel that refused it); once per refusal, however often refused. When
+  /// fewer slots free than clients wait there, the lowest-numbered waiting clients are told
+  /// and the others at a later free (the DRAM: the clients retry in index order, so the
+  /// others' retries in that cycle were bound to be refused).
   virtual void on_space(Ps t) = 0;
 };
 

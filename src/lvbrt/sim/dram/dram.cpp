@@ -151,11 +151,34 @@ void Dram::tick(Cycle now) {
     refusing &= ~to_tell;
     for (; to_tell != 0; to_tell &= to_tell - 1) {
       const std::size_t i = base + static_cast<std::size_t>(std::countr_zero(to_tell));
+      // Only as many of its refused clients as the channel has free slots are told, lowest
+      // index first; the others stay registered. A told client retries its refused request,
+      // which goes to this channel, at its notice cycle, and the clients retry in index order
+      // (MemorySystem: the L2s, one clock, added to the DRAM and the engine in one order). By
+      // the turn of a client after the first `room`, each of those took a slot or was refused
+      // (the channel full), and nothing frees a slot before the DRAM ticks, so its retry was
+      // bound to be refused, which would have left it registered as it stays. A free in a
+      // DRAM tick before that cycle (a faster DRAM clock) tells some of the rest: too many
+      // told is only a wasted retry.
+      std::uint32_t room = channels_[i].room();
+      bool left = false;
       for (std::size_t w = 0; w < client_words_; ++w) {
         std::uint64_t& waiting = refused_[i * client_words_ + w];
-        to_notify_[w] |= waiting;
-        waiting = 0;
+        std::uint64_t told = 0;
+        if (room != 0 && (waiting & (waiting - 1)) == 0) {
+          told = waiting;
+          room -= waiting != 0;
+          waiting = 0;
+        } else {
+          for (; waiting != 0 && room != 0; --room) {
+            told |= waiting & (~waiting + 1);
+            waiting &= waiting - 1;
+          }
+        }
+        to_notify_[w] |= told;
+        left = left || waiting != 0;
       }
+      if (left) refusing |= std::uint64_t{1} << (i - base);
     }
   }
   Cycle next = kNever;

@@ -68,7 +68,8 @@ class Dram final : public Component, public MemoryPort {
   // nothing), so only that channel's frees tell it; the notified clients wake at the same
   // cycles as when every free told every waiting client, and only the retries that were
   // bound to be refused are gone. This holds when the DRAM ticks after its clients in a time
-  // step (MemorySystem's order; memory_system.cpp says why).
+  // step (MemorySystem's order; memory_system.cpp says why). A free tells only as many of
+  // them as the channel has free slots (Dram::tick says why).
   std::vector<std::uint64_t> refused_;
   // Bit i % 64 of word i / 64: channel i has refused clients waiting, so a free there has
   // clients to tell (most frees have none).

@@ -75,6 +75,7 @@ class DramChannel {
   /// column command is the client's to hold (it has been told when it lands).
   bool busy() const { return held_ != 0; }
   std::uint32_t held() const { return held_; }
+  std::uint32_t room() const { return capacity_ - held_; }  ///< free queue slots
 
   void set_command_log(std::vector<CommandRecord>* log) { log_ = log; }
 
