@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -26,6 +27,33 @@ TEST(Clock, PicosecondTimeBaseHandlesUnequalClocks) {
   EXPECT_LE(dram.ps(dram.cycle_after(t) - 1), t);
   EXPECT_EQ(dram.cycle_at_or_after(dram.ps(5)), 5u);
   EXPECT_EQ(dram.cycle_after(dram.ps(5)), 6u);
+}
+
+// cycle_after() divides by a multiply below 2^64 / period and by a division above: both must
+// give floor(t / period) + 1, at the multiples of the period (where an off-by-one shows), at
+// the switch-over and at pseudo-random times of every magnitude.
+TEST(Clock, CycleAfterEqualsTheDivisionForEveryPeriodAndTime) {
+  std::uint64_t x = 0x9e3779b97f4a7c15ull, mismatches = 0, checked = 0;
+  const auto next = [&x] { return x ^= x << 13, x ^= x >> 7, x ^= x << 17; };
+  for (const Ps period : {Ps{1}, Ps{2}, Ps{3}, Ps{7}, Ps{1000}, Ps{1250}, Ps{1429}, Ps{4096}, Ps{999'983}}) {
+    const ClockDomain clock(period);
+    std::vector<Ps> times;
+    const Ps switch_over = ~Ps{0} / period;  // the largest t with t * period < 2^64
+    for (Ps d = 0; d < 3; ++d) times.push_back(switch_over - d), times.push_back(switch_over + d);
+    for (int i = 0; i < 20'000; ++i) {
+      const Ps m = next() % (~Ps{0} / period);
+      times.push_back(m * period), times.push_back(m * period - 1);  // around a multiple
+      times.push_back(next() >> (next() % 64));                      // any magnitude
+    }
+    for (const Ps t : times) {
+      if (t == kNeverPs) continue;
+      ++checked;
+      if (clock.cycle_after(t) != t / period + 1) ++mismatches;
+    }
+  }
+  EXPECT_EQ(mismatches, 0u);
+  EXPECT_GT(checked, 500'000u);
+  EXPECT_EQ(ClockDomain(1000).cycle_after(kNeverPs), kNever);
 }
 
 TEST(TimedQueue, EntryPushedAtTIsVisibleAtTPlusDelayAndCapacityIsBounded) {
