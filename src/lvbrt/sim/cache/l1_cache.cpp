@@ -102,8 +102,9 @@ void L1Cache::notify_retry(Cycle now) {
 }
 
 // Replaying one waiter per cycle from `first` is fixed once the row starts, so all its tokens
-// are queued now with the cycles the per-cycle replay would give them.
-void L1Cache::start_replay(int row, Cycle first) {
+// are queued now with the cycles the per-cycle replay would give them. Inlined into tick(),
+// which starts every row (natively its call cost about 1 % of stream and random).
+[[gnu::always_inline]] inline void L1Cache::start_replay(int row, Cycle first) {
   replaying_ = row;
   assert(rab_.waiting(row) > 0 && responses_.size() + rab_.waiting(row) <= responses_.capacity());
   Cycle ready = first + 1;
