@@ -219,4 +219,57 @@ inline bool L1Cache::park(int row, std::uint32_t token, Cycle now, std::uint32_t
   return true;
 }
 
+// The lookup paths are inline: every lookup after a requester's first joins is one of them
+// (a miss, a hit, a stall), and in the owner's loop the call was a measurable part of each.
+inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t token, Cycle now) {
+  const int row = rab_.allocate(line, {token, 1, now});
+  if (row < 0) {
+    refused_line_ = line;
+    return stall(now);
+  }
+  refused_line_ = kNoLine;
+  row_parked_[static_cast<std::size_t>(row)] = 1;
+  ++*c_.accesses, ++*c_.misses;
+  requests_.push(now, line);
+  waiting_line_ = line, waiting_row_ = row;
+  return AccessResult::kMiss;
+}
+
+inline AccessResult L1Cache::look_up(std::uint64_t line, std::uint32_t token, Cycle now) {
+  // A unit's next lookups usually go to the line it missed last: until that line's fill it
+  // cannot be in the tags (only its fill installs it) and its row is allocated, not yet
+  // filled or replaying, so neither the tags nor the RAB index need looking up. access()
+  // has merged into the row already if it had room.
+  if (line == waiting_line_) return stall(now);
+  // The line refused last for want of a free row (the owner retries it after the notice) is
+  // in neither the tags nor the RAB until its own lookup allocates a row: only a fill
+  // installs a line and only for a line with a row. A tag miss changes no LRU state.
+  if (line == refused_line_) return allocate_row(line, token, now);
+  if (tags_.access(line)) {
+    ++*c_.accesses, ++*c_.hits;
+    return AccessResult::kHit;
+  }
+  int row = rab_.find(line);
+  if (row >= 0) {
+    if (!park(row, token, now, 1)) return stall(now);
+    ++*c_.accesses, ++*c_.merged_misses;
+    // Joining the row that is replaying (its line was evicted again meanwhile): the waiter
+    // is replayed right after the row's last queued one, which moves the row's end. Its
+    // earlier waiters were all queued when it started, so the new one is its only run.
+    if (row == replaying_) {
+      ++replay_end_;
+      responses_.push_ready(replay_end_ + 1, rab_.pop_waiter(row));
+      ++*c_.replays;
+    }
+    return AccessResult::kMergedMiss;
+  }
+  return allocate_row(line, token, now);
+}
+
+inline AccessResult L1Cache::stall(Cycle now) {
+  ++*c_.stalls;
+  if (!stalled_) stalled_ = true, stall_since_ = now;
+  return AccessResult::kStall;
+}
+
 }  // namespace lvbrt::sim
