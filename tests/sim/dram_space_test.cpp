@@ -1,5 +1,5 @@
-// sim/dram: "room again" notices go to the clients that the freeing channel refused, and to
-// each of them once per refusal.
+// sim/dram: "room again" notices go to the clients that the freeing channel refused, to each
+// of them once per refusal, and to no more of them than the channel has free slots.
 
 #include <gtest/gtest.h>
 
@@ -85,6 +85,43 @@ TEST(DramSpace, AFreedSlotTellsOnlyTheClientsItsChannelRefused) {
   EXPECT_LT(c1.notices[0].t, c0.notices[1].t);
   EXPECT_EQ(c0.completions, 2);
   EXPECT_EQ(c1.completions, 1);
+}
+
+// One free slot tells one refused client, the lowest-numbered (clients retry in index order,
+// so the others' retries in that cycle were bound to be refused); the rest stay registered
+// and are told at the next frees, in index order, whatever order they were refused in.
+TEST(DramSpace, AFreeTellsAsManyRefusedClientsAsItHasSlotsLowestFirst) {
+  DramConfig cfg;
+  cfg.channels = 1;
+  cfg.sched_queue = 1;
+  StatsRegistry stats;
+  Dram dram(cfg, ClockDomain::from_mhz(1000), stats);
+  WaitingClient filler(dram), c1(dram), c2(dram), c3(dram);
+  Engine engine;
+  engine.add(dram);
+  dram.enqueue({1, 0, 64, false, filler.id()}, 0);
+  EXPECT_TRUE(c3.refused(64));
+  EXPECT_TRUE(c1.refused(128));
+  EXPECT_TRUE(c2.refused(192));
+  engine.run_until_idle();
+  ASSERT_EQ(c1.notices.size(), 1u);
+  EXPECT_TRUE(c1.notices[0].room);
+  EXPECT_TRUE(c2.notices.empty());
+  EXPECT_TRUE(c3.notices.empty());
+
+  // c1 takes the slot; its free tells c2, and c2's tells c3.
+  dram.enqueue({2, 128, 64, false, c1.id()}, engine.now());
+  engine.run_until_idle();
+  ASSERT_EQ(c2.notices.size(), 1u);
+  EXPECT_TRUE(c2.notices[0].room);
+  EXPECT_TRUE(c3.notices.empty());
+  dram.enqueue({3, 192, 64, false, c2.id()}, engine.now());
+  engine.run_until_idle();
+  ASSERT_EQ(c3.notices.size(), 1u);
+  EXPECT_TRUE(c3.notices[0].room);
+  EXPECT_LT(c1.notices[0].t, c2.notices[0].t);
+  EXPECT_LT(c2.notices[0].t, c3.notices[0].t);
+  EXPECT_EQ(c1.notices.size() + c2.notices.size(), 2u);  // each told once
 }
 
 }  // namespace

@@ -219,8 +219,9 @@ inline bool L1Cache::park(int row, std::uint32_t token, Cycle now, std::uint32_t
   return true;
 }
 
-// The lookup paths are inline: every lookup after a requester's first joins is one of them
-// (a miss, a hit, a stall), and in the owner's loop the call was a measurable part of each.
+// The lookup paths are inline: every lookup that does not join the row missed last takes
+// one of them (a hit, a miss, a stall), and in the owner's loop the call was a measurable
+// part of each.
 inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t token, Cycle now) {
   const int row = rab_.allocate(line, {token, 1, now});
   if (row < 0) {
