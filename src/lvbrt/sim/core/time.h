@@ -30,15 +30,16 @@ class ClockDomain {
   /// First cycle whose edge is at or after t.
   constexpr Cycle cycle_at_or_after(Ps t) const { return t == kNeverPs ? kNever : (t + period_ - 1) / period_; }
   /// First cycle whose edge is strictly after t: where an event raised at t becomes visible.
-  constexpr Cycle cycle_after(Ps t) const { return t == kNeverPs ? kNever : cycles_before(t) + 1; }
+  constexpr Cycle cycle_after(Ps t) const { return t == kNeverPs ? kNever : cycle_at_or_before(t) + 1; }
 
  private:
-  // floor(t / period) by a multiply: every completion and room notice converts a time, and a
-  // 64-bit division costs tens of host cycles. With r = ceil(2^64 / period), floor(t r / 2^64)
-  // = floor(t / period) for every t < r (then t period < 2^64): writing t = q period + x with
-  // x < period, t r / 2^64 = q + x / period + t (r - 2^64 / period) / 2^64, and the last term
-  // is below t / 2^64 < 1 / period, so the sum stays below q + 1. Later times divide.
-  constexpr Cycle cycles_before(Ps t) const {
+  // floor(t / period), the last cycle whose edge is at or before t, by a multiply: every
+  // completion and room notice converts a time, and a 64-bit division costs tens of host
+  // cycles. With r = ceil(2^64 / period), floor(t r / 2^64) = floor(t / period) for every
+  // t < r (then t period < 2^64): writing t = q period + x with x < period,
+  // t r / 2^64 = q + x / period + t (r - 2^64 / period) / 2^64, and the last term is below
+  // t / 2^64 < 1 / period, so the sum stays below q + 1. Later times divide.
+  constexpr Cycle cycle_at_or_before(Ps t) const {
     if (t < reciprocal_) return static_cast<Cycle>((static_cast<Wide>(t) * reciprocal_) >> 64);
     return t / period_;
   }

@@ -165,6 +165,8 @@ void Dram::tick(Cycle now) {
       for (std::size_t w = 0; w < client_words_; ++w) {
         std::uint64_t& waiting = refused_[i * client_words_ + w];
         std::uint64_t told = 0;
+        // At most one client waiting (the usual case) is told without the loop, whose cost
+        // per free outweighed what the skipped retries save.
         if (room != 0 && (waiting & (waiting - 1)) == 0) {
           told = waiting;
           room -= waiting != 0;

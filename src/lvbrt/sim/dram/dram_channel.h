@@ -132,8 +132,6 @@ class DramChannel {
   const DramScheduler& scheduler_;
   ChannelStats stats_;
   std::uint32_t capacity_, atom_bytes_, extra_latency_;
-  std::uint32_t sized_bytes_ = 0;  // enqueue(): the last request size and its atom count
-  std::uint16_t sized_atoms_ = 1;
 
   std::vector<Request> slots_;
   std::vector<int> free_;
@@ -197,11 +195,7 @@ inline void DramChannel::enqueue(std::uint64_t id, std::uint16_t client, std::ui
   assert(can_accept());
   const int s = free_.back();
   free_.pop_back();
-  // The atom count of the last request size, kept: requests are usually all one line, and the
-  // division was a cost of every enqueue.
-  if (bytes != sized_bytes_)
-    sized_bytes_ = bytes, sized_atoms_ = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
-  const std::uint16_t atoms = sized_atoms_;
+  const auto atoms = static_cast<std::uint16_t>(std::max<std::uint32_t>(1, (bytes + atom_bytes_ - 1) / atom_bytes_));
   slots_[static_cast<std::size_t>(s)] = {id, visible, bank, row, client, atoms, write, -1, -1};
   ++held_;
   // Queued at once when its bank is busy, no tick comes before `visible` (next_ >= visible)
