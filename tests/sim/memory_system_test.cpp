@@ -142,6 +142,44 @@ TEST(MemorySystem, FrontEndShortcutsEqualNoSkipOnBurstyTraces) {
   }
 }
 
+// The L1's fill promise (L1Cache::fill_promise, ahead_limit): with no request outstanding no
+// fill can come, so lookup runs and ticks run ahead may go past the L2's lead; with one
+// outstanding they may not. One requester: misses of A and B, a long row of A (its replay
+// lasts longer than the lead; B's fill lands during it, while the requester is busy
+// answering), then C, which stalls on the full RAB, then hits on A and new lines. A promise that ignored B (ticks run ahead past B's fill, or lookups
+// past it) moves B's install and the stall cycles; every statistic must equal --no-skip's.
+TEST(MemorySystem, FillPromiseEqualsNoSkipWithOneRequestOutstanding) {
+  for (std::uint32_t latency = 1; latency <= 6; ++latency)
+    for (std::uint32_t row = 8; row <= 40; row += 8) {
+      SCOPED_TRACE(testing::Message() << "latency " << latency << ", row " << row);
+      MemoryConfig cfg;
+      for (UnitTypeMemory& u : cfg.units) {
+        u.l1.rab_rows = 2;
+        u.l1.rays_per_row = 40;
+        u.l2.geometry.hit_latency = latency;
+      }
+      std::vector<TraceEntry> trace;
+      Cycle at = 0;
+      const auto access = [&](std::uint64_t line, std::uint32_t n) {
+        for (std::uint32_t k = 0; k < n; ++k) trace.push_back({at++, 0, line * 64 + 8 * (k % 8)});
+      };
+      // Lines 256 apart are in one DRAM channel, in neighbouring banks: B's data comes tRRD
+      // after A's, later than the lead and before A's replay ends.
+      access(0x1000, 1);        // A
+      access(0x1100, 1);        // B: the second row
+      access(0x1000, row - 1);  // A's row grows to `row` requesters
+      access(0x1200, 1);        // C: no free row, a stall
+      access(0x1000, 30);   // hits on A while C's row waits
+      access(0x4000, 3);
+      access(0x1000, 30);
+      const ReplayRun skip = run_replay(cfg, trace);
+      cfg.skip_idle = false;
+      const ReplayRun reference = run_replay(cfg, trace);
+      ASSERT_EQ(skip.stats, reference.stats);
+      ASSERT_EQ(skip.result.end_ps, reference.result.end_ps);
+    }
+}
+
 TEST(MemorySystem, TraceGapsAreSkippedAndDoNotTripTheWatchdog) {
   MemoryConfig cfg;
   cfg.watchdog_cycles = 1000;

@@ -76,6 +76,7 @@ void L1Cache::tick(Cycle now) {
     // one row, and only that row's fill installs it.
     tags_.install_absent(line);
     ++*c_.fills;
+    --awaiting_fill_;
     const int row = rab_.find(line);
     assert(row >= 0 && "a fill always answers one of this cache's rows");
     if (line == waiting_line_) waiting_line_ = kNoLine;

@@ -103,10 +103,21 @@ class L1Cache final : public Component {
   /// now at which this cache's state may change other than by the owner's own accesses (a
   /// fill, a replay end). Until then a lookup's result depends only on the owner's earlier
   /// lookups, so the owner may make its next lookups, for cycles before this one, at once.
-  Cycle quiet_until(Cycle now) const {
-    const Cycle fill = std::min(fills_.next_ready(), now + 1 + fill_lead_);
-    return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
-  }
+  Cycle quiet_until(Cycle now) const { return quiet_with(now + 1 + fill_lead_); }
+  /// quiet_until() with the fill part from fill_promise(): an owner that uses it must also
+  /// end its lookups at each Miss's own earliest fill, c + miss_fill_lead() for a Miss in
+  /// cycle c (the promise counts only the requests sent so far).
+  Cycle quiet_until_promised(Cycle now) const { return quiet_with(fill_promise(now)); }
+  /// Called by the owner in cycle now: no fill that is not queued yet is ready before this
+  /// cycle, as long as the owner sends no new request. Every fill answers one request of this
+  /// cache (an L2 hit answers the request looked up, a return each request merged into its
+  /// MSHR), once, so when every request sent has had its fill installed (awaiting_fill_ == 0)
+  /// none can come at all (kNever); otherwise the L2's lead bounds it (now + 1 + fill lead).
+  Cycle fill_promise(Cycle now) const { return awaiting_fill_ == 0 ? kNever : now + 1 + fill_lead_; }
+  /// A request sent by a Miss in cycle c is answered no earlier than c + miss_fill_lead():
+  /// the L2 sees it from c + hop (the request queue's delay), looks it up then or later, and
+  /// pushes its fill (at the lookup for a hit, at the line's return for a miss) with the lead.
+  Cycle miss_fill_lead() const { return requests_.delay() + fill_lead_; }
 
   /// Makes `owner` (the unit using this cache) responsible for ticking it: the fill queue
   /// names the owner as its consumer with `port`, so a fill pushed with ready cycle f calls
@@ -130,14 +141,16 @@ class L1Cache final : public Component {
   /// The owner may also run ticks ahead, catch_up(x) for an x after the present cycle now,
   /// when it makes no lookup in the cycles up to x and x <= ahead_limit(now): a tick at c
   /// reads only this cache's state, the owner's lookups before c and the fills ready by c,
-  /// and before now + 1 + fill lead only the fills already queued can be ready (the L2
-  /// pushes in its ticks with that lead). What such a tick produces is queued for the owner
+  /// and before fill_promise(now) only the fills already queued can be ready (the L2
+  /// pushes in its ticks with its lead, and only fills that answer requests sent). What such a tick produces is queued for the owner
   /// with its own cycles, and nothing else sees it.
   void catch_up(Cycle now) {
     for (Cycle c = next_tick(); c <= now; c = next_tick()) tick(c);
   }
-  /// The last cycle whose tick the owner may run ahead in cycle now (see catch_up()).
-  Cycle ahead_limit(Cycle now) const { return now + fill_lead_; }
+  /// The last cycle whose tick the owner may run ahead in cycle now (see catch_up()): the
+  /// cycle before fill_promise(now), kNever when no fill can come (the owner makes no lookup,
+  /// so sends no request, in the cycles it runs ahead).
+  Cycle ahead_limit(Cycle now) const { return awaiting_fill_ == 0 ? kNever : now + fill_lead_; }
   /// The owner's latest next visit: the cycle after this cache's next tick (kNever if none).
   Cycle owner_visit() const {
     const Cycle c = next_tick();
@@ -157,6 +170,10 @@ class L1Cache final : public Component {
   bool contains(std::uint64_t addr) const { return tags_.contains(addr / config_.geometry.line_bytes); }
 
  private:
+  Cycle quiet_with(Cycle fill_promise) const {  // quiet_until() given the earliest fill not queued yet
+    const Cycle fill = std::min(fills_.next_ready(), fill_promise);
+    return replaying_ >= 0 && replay_end_ < fill ? replay_end_ : fill;
+  }
   AccessResult look_up(std::uint64_t line, std::uint32_t token, Cycle now);  // access() but the merge into waiting_row_
   AccessResult allocate_row(std::uint64_t line, std::uint32_t token, Cycle now);  // a miss without a row: allocate or stall
   AccessResult stall(Cycle now);  // a refused lookup: counted, the owner promised a notice
@@ -173,6 +190,9 @@ class L1Cache final : public Component {
   Cycle replay_end_ = 0;    // cycle of its last replay
   Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
   Cycle fill_lead_ = 0;
+  // Requests sent whose fill has not been installed yet (the rows not yet filled): with none,
+  // no fill can come (fill_promise()).
+  std::uint32_t awaiting_fill_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};
@@ -231,6 +251,7 @@ inline AccessResult L1Cache::allocate_row(std::uint64_t line, std::uint32_t toke
   refused_line_ = kNoLine;
   row_parked_[static_cast<std::size_t>(row)] = 1;
   ++*c_.accesses, ++*c_.misses;
+  ++awaiting_fill_;
   requests_.push(now, line);
   waiting_line_ = line, waiting_row_ = row;
   return AccessResult::kMiss;

@@ -141,7 +141,9 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   // it without a tick; the retry notices ready by then were all queued by ticks that have
   // run, and the per-cycle requester would have taken them, at no cost, in the run's cycles.
   // (A lookup in cycle now always may: the L1's ticks for now have run.)
-  const Cycle quiet = l1.quiet_until(now);
+  // With idle skipping the L1's fill promise may reach further than the L2's lead (no fill
+  // can come to an L1 with no request outstanding); --no-skip keeps the lead, the reference.
+  const Cycle quiet = skip_idle() ? l1.quiet_until_promised(now) : l1.quiet_until(now);
   if (from != now) {
     if (from >= quiet) return;
     while (retry.ready(from)) retry.pop(), blocked_[r] = 0;
@@ -206,7 +208,9 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
 //  * a lookup at cycle c depends on the L1's tags and RAB rows, which change only by this
 //    requester's own lookups (each L1 has one owner) and by the L1's ticks; the first L1
 //    tick after now is not before `quiet` = quiet_until(now) (fills are pushed by the L2
-//    with a known lead, replay ends are known), so every lookup before it sees exactly what
+//    with a known lead, replay ends are known; with idle skipping quiet_until_promised(now),
+//    lowered to c + miss_fill_lead() by each Miss in cycle c of the run: an L1 with no
+//    request outstanding gets no fill), so every lookup before it sees exactly what
 //    it would see in its own cycle, and what it sends (a miss's request, ready at c + hop) is
 //    the same;
 //  * the requester does nothing else in those cycles: it is not blocked (a retry notice
@@ -226,6 +230,7 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
   // The run's counts, added once after it (sums: nothing reads them during the run).
   std::uint32_t hits = 0, misses = 0, parked = 0;
   bool stalled = false;
+  const Cycle miss_lead = l1.miss_fill_lead();
   Cycle at = from;
   std::uint32_t pos = first;
   // 48 requesters read 48 interleaved runs; the hardware prefetcher does not keep up with
@@ -258,7 +263,12 @@ Cycle TraceReplay::issue_cycle(std::size_t r, Cycle now) const {
       ++hits;
       record_answer(pos, at, at + hit_latency_[r]);
     } else {
-      misses += res == AccessResult::kMiss;
+      if (res == AccessResult::kMiss) {
+        ++misses;
+        // The request just sent may be answered from at + miss_fill_lead() on (a quiet
+        // from fill_promise() assumed no request; a quiet from the lead is never later).
+        quiet = std::min(quiet, at + miss_lead);
+      }
       ++parked;
       --room;
     }
