@@ -146,8 +146,9 @@ TEST(MemorySystem, FrontEndShortcutsEqualNoSkipOnBurstyTraces) {
 // fill can come, so lookup runs and ticks run ahead may go past the L2's lead; with one
 // outstanding they may not. One requester: misses of A and B, a long row of A (its replay
 // lasts longer than the lead; B's fill lands during it, while the requester is busy
-// answering), then C, which stalls on the full RAB, then hits on A and new lines. A promise that ignored B (ticks run ahead past B's fill, or lookups
-// past it) moves B's install and the stall cycles; every statistic must equal --no-skip's.
+// answering), then C, which stalls on the full RAB, then hits on A and new lines. A promise
+// that ignored B (ticks run ahead past B's fill, or lookups past it) moves B's install and
+// the stall cycles; every statistic must equal --no-skip's.
 TEST(MemorySystem, FillPromiseEqualsNoSkipWithOneRequestOutstanding) {
   for (std::uint32_t latency = 1; latency <= 6; ++latency)
     for (std::uint32_t row = 8; row <= 40; row += 8) {

@@ -142,8 +142,9 @@ class L1Cache final : public Component {
   /// when it makes no lookup in the cycles up to x and x <= ahead_limit(now): a tick at c
   /// reads only this cache's state, the owner's lookups before c and the fills ready by c,
   /// and before fill_promise(now) only the fills already queued can be ready (the L2
-  /// pushes in its ticks with its lead, and only fills that answer requests sent). What such a tick produces is queued for the owner
-  /// with its own cycles, and nothing else sees it.
+  /// pushes in its ticks with its lead, and only fills that answer requests sent). What
+  /// such a tick produces is queued for the owner with its own cycles, and nothing else
+  /// sees it.
   void catch_up(Cycle now) {
     for (Cycle c = next_tick(); c <= now; c = next_tick()) tick(c);
   }
