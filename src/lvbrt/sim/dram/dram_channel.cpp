@@ -44,6 +44,7 @@ DramChannel::DramChannel(const DramConfig& config, const DerivedTiming& derived,
     : t_(config.timing),
       d_(derived),
       scheduler_(scheduler),
+      scheduler_kind_(scheduler.kind()),
       stats_(stats),
       capacity_(config.sched_queue),
       atom_bytes_(derived.atom_bytes),
@@ -108,7 +109,13 @@ void DramChannel::accept_arrivals(Cycle c) {
       std::size_t& head = bank_queue_head_[b];
       assert(bank.current < 0 && head < queue.size());
       const std::span<QueuedRequest> waiting(queue.data() + head, queue.size() - head);
-      const int k = scheduler_.pick(waiting, bank.open_row, slots_[static_cast<std::size_t>(oldest_)].bank == b);
+      const auto holds_channel_oldest = [&] { return slots_[static_cast<std::size_t>(oldest_)].bank == b; };
+      int k;
+      switch (scheduler_kind_) {  // the registered schedulers' choice inline (scheduler.h)
+        case SchedulerKind::kFrFcfs: k = first_ready_fcfs_pick(waiting, bank.open_row); break;
+        case SchedulerKind::kFcfs: k = fcfs_pick(holds_channel_oldest()); break;
+        default: k = scheduler_.pick(waiting, bank.open_row, holds_channel_oldest()); break;
+      }
       if (k < 0) {
         left_idle = true;
         continue;

@@ -130,6 +130,7 @@ class DramChannel {
   const DramTiming t_;
   const DerivedTiming d_;
   const DramScheduler& scheduler_;
+  const SchedulerKind scheduler_kind_;  // scheduler_.kind(), read per assignment
   ChannelStats stats_;
   std::uint32_t capacity_, atom_bytes_, extra_latency_;
 

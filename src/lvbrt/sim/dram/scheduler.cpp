@@ -6,24 +6,21 @@
 namespace lvbrt::sim {
 namespace {
 
-// First-ready FCFS (Rixner et al. 2000; GPGPU-Sim `gpgpu_dram_scheduler 1`): an idle bank
-// takes the oldest request to its open row, else its oldest request. A bank therefore drains
-// its open row before switching, as tni-simulator.md §1.4 describes.
+// The two registered schedulers; their choice is the inline one of scheduler.h, which the
+// channel calls directly (kind()).
 class FrFcfs final : public DramScheduler {
  public:
+  FrFcfs() : DramScheduler(SchedulerKind::kFrFcfs) {}
   int pick(std::span<const QueuedRequest> bank_queue, std::uint32_t open_row, bool) const override {
-    for (std::size_t i = 0; i < bank_queue.size(); ++i)
-      if (bank_queue[i].row == open_row) return static_cast<int>(i);
-    return 0;
+    return first_ready_fcfs_pick(bank_queue, open_row);
   }
 };
 
-// Strict arrival order across the channel: only the oldest request may start, and only when
-// its bank is idle; everything behind it waits.
 class Fcfs final : public DramScheduler {
  public:
+  Fcfs() : DramScheduler(SchedulerKind::kFcfs) {}
   int pick(std::span<const QueuedRequest>, std::uint32_t, bool holds_channel_oldest) const override {
-    return holds_channel_oldest ? 0 : -1;
+    return fcfs_pick(holds_channel_oldest);
   }
 };
 
