@@ -194,12 +194,27 @@ void DramChannel::accept_arrivals(Cycle c) {
   return n;
 }
 
+// Exact: the banks that are not stale keep their current command_ok_, so the minimum over all
+// banks is the minimum of theirs and of the stale banks' new values. Theirs is read before
+// plan_stale_banks() stores the stale ones (a stale bank's entry reads as kNever, all ones,
+// without a branch), and the new values' minimum comes back in a register, so no wide load
+// follows narrow stores to the same entries (where the native profile put the most samples
+// of tick_due); natively faster in three sets of runs, though more instructions in the
+// scalar build. The first group (every channel has one) is taken apart with constant
+// indices: a loop over an unknown number of groups is vectorized across groups, and one
+// group then runs that loop's remainder code (an earlier form written as one loop was
+// slower on random).
 [[gnu::always_inline]] inline void DramChannel::plan_commands() {
-  plan_stale_banks();
-  Cycle n = kNever;
-  for (std::size_t g = 0; g < padded_banks_; g += kBankGroup)
-    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k]);
-  set_next_command(n);
+  const std::uint64_t stale = stale_banks_;
+  const auto kept_min = [this, stale](std::size_t g) {
+    const std::uint64_t group_stale = stale >> g;
+    Cycle n = kNever;
+    for (std::size_t k = 0; k < kBankGroup; ++k) n = std::min(n, command_ok_[g + k] | (0 - (group_stale >> k & 1)));
+    return n;
+  };
+  Cycle n = kept_min(0);
+  for (std::size_t g = kBankGroup; g < padded_banks_; g += kBankGroup) n = std::min(n, kept_min(g));
+  set_next_command(std::min(n, plan_stale_banks()));
 }
 
 [[gnu::always_inline]] inline void DramChannel::refresh_next_command() {
