@@ -46,7 +46,10 @@ struct ParkedRun {
   Cycle parked;
 };
 
-class L1Cache final : public Component {
+// Aligned to a host cache line, so the state every owner visit reads (declared first, below)
+// starts on one whatever the heap gives: with malloc's 16-byte alignment the rate on L1 hits
+// moved by about 3 % with the objects' placement (docs/sim.md "Round 9").
+class alignas(64) L1Cache final : public Component {
  public:
   /// `hop_latency`: cycles for a request to reach the L2 (>= 1).
   L1Cache(std::string name, ClockDomain clock, const L1Config& config, CacheCounters counters, Cycle hop_latency = 1);
@@ -188,12 +191,12 @@ class L1Cache final : public Component {
   // caches' state does not stay in the host's L1 between two visits of one requester).
   TimedQueue<std::uint64_t> fills_;
   int replaying_ = -1;      // the row whose tokens are queued; freed at replay_end_
+  // Requests sent whose fill has not been installed yet (the rows not yet filled): with none,
+  // no fill can come (fill_promise()). Here, in the padding after replaying_.
+  std::uint32_t awaiting_fill_ = 0;
   Cycle replay_end_ = 0;    // cycle of its last replay
   Cycle after_last_tick_ = 0;   // the cycle after the last tick (0 before the first)
   Cycle fill_lead_ = 0;
-  // Requests sent whose fill has not been installed yet (the rows not yet filled): with none,
-  // no fill can come (fill_promise()).
-  std::uint32_t awaiting_fill_ = 0;
   // The line of the row last allocated, while it waits for its fill (kNoLine otherwise): the
   // one line whose lookup skips the tags and the RAB index.
   static constexpr std::uint64_t kNoLine = ~std::uint64_t{0};

@@ -44,7 +44,9 @@ struct ChannelStats {
   Histogram* latency;  ///< DRAM cycles from arrival to completion
 };
 
-class DramChannel {
+// Aligned to a host cache line, like L1Cache, so its hot fields' lines do not depend on the
+// placement of the channel vector.
+class alignas(64) DramChannel {
  public:
   /// The per-bank scans (and the facade's per-channel ones) run over whole groups of this many
   /// entries: a fixed-width inner loop the compiler unrolls, one vector compare where the host
