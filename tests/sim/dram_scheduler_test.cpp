@@ -43,10 +43,9 @@ ChannelRun run_channel(const DramScheduler& scheduler) {
                        &stats.counter("row_misses"),  &stats.counter("row_conflicts"),   &stats.counter("activates"),
                        &stats.counter("precharges"),  &stats.counter("refreshes"),       &stats.counter("bytes"),
                        &stats.counter("bus_busy_cycles"), &stats.histogram("latency")};
-  std::vector<DramChannel> channel;
-  channel.emplace_back(config, derived, scheduler, s);
+  DramChannel channel(config, derived, scheduler, s);
   ChannelRun run;
-  channel[0].set_command_log(&run.commands);
+  channel.set_command_log(&run.commands);
   struct Read {
     std::uint32_t bank, row;
   };
@@ -57,11 +56,11 @@ ChannelRun run_channel(const DramScheduler& scheduler) {
   std::vector<DramCompletion> done;
   Cycle next = kNever;
   for (Cycle c = 0; c < 2000; ++c) {
-    if (sent < script.size() && c % 2 == 0 && channel[0].can_accept()) {
-      channel[0].enqueue(sent, 0, script[sent].bank, script[sent].row, 64, false, c + 1, false);
+    if (sent < script.size() && c % 2 == 0 && channel.can_accept()) {
+      channel.enqueue(sent, 0, script[sent].bank, script[sent].row, 64, false, c + 1, false);
       ++sent;
     }
-    DramChannel::tick_due(channel.data(), 1, c, done, &next);
+    DramChannel::tick_due(&channel, 1, c, done, &next);
   }
   run.completions = done;
   EXPECT_EQ(run.completions.size(), script.size());
