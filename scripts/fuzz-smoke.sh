@@ -9,13 +9,27 @@ bash "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ -DLVBRT_FUZZ=ON -DLVBRT_NATIVE=OFF \
   -DLVBRT_BUILD_TESTS=OFF -DLVBRT_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build_dir" --parallel "$(nproc)" --target fuzz_aff fuzz_ply
-for target in aff ply; do
+cmake --build "$build_dir" --parallel "$(nproc)" --target fuzz_aff fuzz_ply fuzz_trace fuzz_sim_config
+
+# fuzz TARGET SEED_FILE...: runs fuzz_TARGET from a corpus of the seed files, with fuzz/TARGET.dict.
+fuzz() {
+  local target=$1
+  shift
+  local corpus
   corpus=$(mktemp -d)
-  find "$root/tests/data" -type f \( -name "*.$target" -o -name "*.$target.txt" \) -exec cp {} "$corpus/" \;
+  cp "$@" "$corpus/"
   echo "fuzz_$target: ${seconds}s"
   "$build_dir/fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -dict="$root/fuzz/$target.dict" \
     -max_len=65536 -print_final_stats=1 "$corpus" 2>&1 | tail -n 40
   rm -rf "$corpus"
-done
+}
+data="$root/tests/data"
+mapfile -t aff < <(find "$data" -type f \( -name '*.aff' -o -name '*.aff.txt' \))
+mapfile -t ply < <(find "$data" -type f \( -name '*.ply' -o -name '*.ply.txt' \))
+mapfile -t trace < <(find "$data/sim" -type f -name '*_trace.*')
+mapfile -t config < <(find "$root/configs" "$data/sim" -type f -name '*.toml')
+fuzz aff "${aff[@]}"
+fuzz ply "${ply[@]}"
+fuzz trace "${trace[@]}"
+fuzz sim_config "${config[@]}"

@@ -1,6 +1,8 @@
 // The assembled memory system: end-to-end latency from the formulas, conservation,
 // determinism and skip equivalence (tni-simulator.md §5.1, §5.6, §5.8).
 
+#include <malloc.h>
+
 #include <gtest/gtest.h>
 
 #include "lvbrt/sim/memsys/trace_replay.h"
@@ -12,6 +14,38 @@ std::uint64_t total(const StatsRegistry& s, const MemoryConfig& c, const std::st
   std::uint64_t n = 0;
   for (std::uint32_t ch = 0; ch < c.dram.channels; ++ch) n += s.value("dram.ch" + std::to_string(ch) + "." + key);
   return n;
+}
+
+// The estimate a driver checks before building (MemoryConfig::host_bytes) against what the
+// build really allocates, as glibc counts it (heap and mmapped chunks), for configurations
+// dominated by different structures: the defaults, big L1 tag arrays, big RABs, big L2
+// MSHR files. A size term left out or counted twice moves one of them past a factor of two.
+TEST(MemorySystem, HostBytesEstimatesWhatTheBuildAllocatesWithinAFactorOfTwo) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer replaces malloc, so mallinfo2 does not count the build";
+#else
+  std::vector<std::pair<const char*, MemoryConfig>> configs(4);
+  configs[0].first = "defaults";
+  configs[1].first = "1 MB L1s";
+  for (UnitTypeMemory& u : configs[1].second.units) u.l1.geometry.size_bytes = 1 << 20;
+  configs[2].first = "256 x 256 RAB";
+  for (UnitTypeMemory& u : configs[2].second.units) u.l1.rab_rows = 256, u.l1.rays_per_row = 256;
+  configs[3].first = "4096 x 1024 L2 MSHRs";
+  for (UnitTypeMemory& u : configs[3].second.units) u.l2.mshrs = 4096, u.l2.mshr_merge = 1024;
+  for (const auto& [name, cfg] : configs) {
+    SCOPED_TRACE(name);
+    const auto in_use = [] {
+      const struct mallinfo2 m = ::mallinfo2();
+      return static_cast<double>(m.uordblks + m.hblkhd);
+    };
+    const double before = in_use();
+    auto system = std::make_unique<MemorySystem>(cfg);
+    const double built = in_use() - before;
+    const double estimate = static_cast<double>(cfg.host_bytes());
+    EXPECT_GT(estimate, built / 2) << "allocated " << built << " bytes";
+    EXPECT_LT(estimate, built * 2) << "allocated " << built << " bytes";
+  }
+#endif
 }
 
 // One cold miss: L1 -> hop -> L2 lookup -> DRAM (closed bank) -> L2 -> hop -> L1 replay.

@@ -65,6 +65,17 @@ TEST(SimMemCli, BadInputExitsTwoWithOneLine) {
   const std::string data = lvbrt::testing::test_data("sim").string();
   const std::string bad_trace = ::testing::TempDir() + "bad_" + std::to_string(::getpid()) + ".txt";
   std::ofstream(bad_trace) << "0 0 0x10\n1 99 0x20\n";
+  // A cycle past 2^40 would overflow the picosecond time base at the slowest core clock.
+  const std::string late_trace = ::testing::TempDir() + "late_" + std::to_string(::getpid()) + ".txt";
+  std::ofstream(late_trace) << "0 0 0x10\n1099511627777 0 0x20\n";
+  const std::string late_binary = ::testing::TempDir() + "late_" + std::to_string(::getpid()) + ".bin";
+  {
+    std::ofstream out(late_binary, std::ios::binary);
+    lvbrt::sim::write_trace_binary(out, {{0, 0, 0x10}, {1099511627776, 1, 0x40}, {1099511627777, 2, 0x80}});
+  }
+  // 4096 units of 1 GiB L1s: about 1 TiB of tag arrays, more than any test machine holds.
+  const std::string huge_config = ::testing::TempDir() + "huge_" + std::to_string(::getpid()) + ".toml";
+  std::ofstream(huge_config) << "[trv]\ncount = 4096\nl1 = { size_kb = 1048576 }\n";
   struct Case {
     std::string args, expect;
   };
@@ -77,6 +88,11 @@ TEST(SimMemCli, BadInputExitsTwoWithOneLine) {
       {"sim-mem " + bad_trace, ":2: error: requester 99 out of range (48 units)"},
       {"sim-mem /no/such/trace.txt", "cannot read trace file"},
       {"sim-mem --synthetic stream --count abc", "error"},
+      {"sim-mem " + late_trace, ":2: error: cycle 1099511627777 is after the latest one a trace may name (2^40"},
+      {"sim-mem " + late_binary, "error: record 2: cycle 1099511627777 is after"},
+      {"sim-mem --synthetic stream --count 1000 --interval 100000000000", "--interval: the last entry's cycle would pass 2^40"},
+      {"sim-mem --synthetic stream --count 4294967296", "--count: at most 4294967295"},
+      {"sim-mem --synthetic stream --config " + huge_config, "huge_" + std::to_string(::getpid()) + ".toml: error: the memory system needs about"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);
@@ -86,7 +102,7 @@ TEST(SimMemCli, BadInputExitsTwoWithOneLine) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
-  std::remove(bad_trace.c_str());
+  for (const std::string& f : {bad_trace, late_trace, late_binary, huge_config}) std::remove(f.c_str());
 }
 
 }  // namespace

@@ -36,6 +36,11 @@ struct MemoryConfig {
 
   /// Total units over all types; requesters of a trace are numbered trv, then list, then ist.
   std::uint32_t total_units() const;
+  /// About how many bytes of host memory a MemorySystem built from this configuration
+  /// allocates: its tag arrays, ray accumulation buffers, MSHR files and queues (within a
+  /// factor of two, a test checks; the trace and its replay state come on top). Lets a
+  /// driver refuse a configuration the machine cannot hold before building it.
+  std::uint64_t host_bytes() const;
   /// Table 2: TRV x24 8 KB 2-way / L2 128 KB 2-way; LIST x12 4 KB / 32 KB; IST x12 16 KB 4-way / 128 KB.
   static std::array<UnitTypeMemory, 3> default_units();
 };

@@ -18,6 +18,12 @@ bool parse_u64(std::string_view s, std::uint64_t& out) {
   return ec == std::errc() && p == s.data() + s.size() && !s.empty();
 }
 
+std::string cycle_too_late(std::uint64_t cycle) {
+  return "cycle " + std::to_string(cycle) + " is after the latest one a trace may name (2^40 = " + std::to_string(kMaxTraceCycle) + ")";
+}
+
+std::string too_many_entries() { return "more than " + std::to_string(kMaxTraceEntries) + " entries (2^32 - 1)"; }
+
 std::vector<TraceEntry> read_text(std::istream& in, const std::string& file, std::uint32_t requesters) {
   std::vector<TraceEntry> out;
   std::string line;
@@ -44,9 +50,11 @@ std::vector<TraceEntry> read_text(std::istream& in, const std::string& file, std
     if (!parse_u64(fields[0], e.cycle)) throw InputError(FileLoc{file, n}, "bad cycle '" + std::string(fields[0]) + "'");
     if (!parse_u64(fields[1], req)) throw InputError(FileLoc{file, n}, "bad requester '" + std::string(fields[1]) + "'");
     if (!parse_u64(fields[2], e.addr)) throw InputError(FileLoc{file, n}, "bad address '" + std::string(fields[2]) + "'");
+    if (e.cycle > kMaxTraceCycle) throw InputError(FileLoc{file, n}, cycle_too_late(e.cycle));
     if (req >= requesters)
       throw InputError(FileLoc{file, n}, "requester " + std::to_string(req) + " out of range (" + std::to_string(requesters) + " units)");
     e.requester = static_cast<std::uint32_t>(req);
+    if (out.size() == kMaxTraceEntries) throw InputError(FileLoc{file, n}, too_many_entries());
     out.push_back(e);
   }
   return out;
@@ -67,10 +75,7 @@ void put_le(std::ostream& os, T v) {
 
 }  // namespace
 
-std::vector<TraceEntry> read_trace(const std::filesystem::path& path, std::uint32_t requesters) {
-  const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{file, 0}, "cannot read trace file");
+std::vector<TraceEntry> read_trace(std::istream& in, const std::string& source, std::uint32_t requesters) {
   char magic[8] = {};
   in.read(magic, 8);
   if (in.gcount() == 8 && std::memcmp(magic, kBinaryTraceMagic, 8) == 0) {
@@ -80,19 +85,27 @@ std::vector<TraceEntry> read_trace(const std::filesystem::path& path, std::uint3
       in.read(reinterpret_cast<char*>(rec), sizeof rec);
       if (in.gcount() == 0) break;
       if (in.gcount() != sizeof rec)
-        throw InputError(FileLoc{file, 0}, "record " + std::to_string(i) + ": truncated (" + std::to_string(in.gcount()) + " of 24 bytes)");
+        throw InputError(FileLoc{source, 0}, "record " + std::to_string(i) + ": truncated (" + std::to_string(in.gcount()) + " of 24 bytes)");
       TraceEntry e{get_le<std::uint64_t>(rec), get_le<std::uint32_t>(rec + 8), get_le<std::uint64_t>(rec + 16)};
-      if (get_le<std::uint32_t>(rec + 12) != 0) throw InputError(FileLoc{file, 0}, "record " + std::to_string(i) + ": flags must be 0");
+      if (get_le<std::uint32_t>(rec + 12) != 0) throw InputError(FileLoc{source, 0}, "record " + std::to_string(i) + ": flags must be 0");
+      if (e.cycle > kMaxTraceCycle) throw InputError(FileLoc{source, 0}, "record " + std::to_string(i) + ": " + cycle_too_late(e.cycle));
       if (e.requester >= requesters)
-        throw InputError(FileLoc{file, 0}, "record " + std::to_string(i) + ": requester " + std::to_string(e.requester) +
-                                              " out of range (" + std::to_string(requesters) + " units)");
+        throw InputError(FileLoc{source, 0}, "record " + std::to_string(i) + ": requester " + std::to_string(e.requester) +
+                                                " out of range (" + std::to_string(requesters) + " units)");
+      if (out.size() == kMaxTraceEntries) throw InputError(FileLoc{source, 0}, "record " + std::to_string(i) + ": " + too_many_entries());
       out.push_back(e);
     }
     return out;
   }
   in.clear();
   in.seekg(0);
-  return read_text(in, file, requesters);
+  return read_text(in, source, requesters);
+}
+
+std::vector<TraceEntry> read_trace(const std::filesystem::path& path, std::uint32_t requesters) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(FileLoc{path.string(), 0}, "cannot read trace file");
+  return read_trace(in, path.string(), requesters);
 }
 
 void write_trace_text(std::ostream& os, const std::vector<TraceEntry>& trace) {
@@ -123,6 +136,10 @@ std::vector<TraceEntry> make_synthetic(const SyntheticOptions& o) {
   const std::uint64_t slice = o.footprint / o.requesters / o.access_bytes * o.access_bytes;
   if (slice == 0) throw std::invalid_argument("--footprint: too small for the requesters and access size");
   if (o.kind == "strided" && (o.stride == 0 || o.stride % o.access_bytes)) throw std::invalid_argument("--stride: must be a positive multiple of --bytes");
+  if (o.count > kMaxTraceEntries) throw std::invalid_argument("--count: at most " + std::to_string(kMaxTraceEntries) + " (2^32 - 1)");
+  // The last entry is number count - 1, its requester's k = (count - 1) / requesters.
+  if (o.count != 0 && o.interval != 0 && (o.count - 1) / o.requesters > kMaxTraceCycle / o.interval)
+    throw std::invalid_argument("--interval: the last entry's cycle would pass 2^40 (" + std::to_string(kMaxTraceCycle) + ")");
   std::vector<TraceEntry> out;
   out.reserve(o.count);
   std::uint64_t x = o.seed ? o.seed : 0x9e3779b97f4a7c15ull;

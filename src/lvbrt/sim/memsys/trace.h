@@ -25,9 +25,19 @@ struct TraceEntry {
 
 inline constexpr char kBinaryTraceMagic[9] = "LVBTRC1\n";
 
+/// The latest cycle an entry may name: 2^40 (about 18 simulated minutes at 1 GHz). Times are
+/// integer picoseconds in 64 bits, so at the slowest core clock ([clock] core_mhz = 1, a
+/// 10^6 ps period) a later cycle would overflow them; readers and generators reject it.
+inline constexpr std::uint64_t kMaxTraceCycle = std::uint64_t{1} << 40;
+/// The most entries a trace may hold: the replay numbers them with 32-bit tokens.
+inline constexpr std::uint64_t kMaxTraceEntries = 0xffff'ffffu;
+
 /// Reads either format (told apart by the magic). Throws InputError with file:line (text)
-/// or the record index (binary) for malformed entries and requesters >= `requesters`.
+/// or the record index (binary) for malformed entries, requesters >= `requesters`, cycles
+/// after kMaxTraceCycle and more than kMaxTraceEntries entries.
 std::vector<TraceEntry> read_trace(const std::filesystem::path& path, std::uint32_t requesters);
+/// The same from a stream (which must be seekable), `source` naming it in errors.
+std::vector<TraceEntry> read_trace(std::istream& in, const std::string& source, std::uint32_t requesters);
 void write_trace_text(std::ostream& os, const std::vector<TraceEntry>& trace);
 void write_trace_binary(std::ostream& os, const std::vector<TraceEntry>& trace);
 
@@ -46,7 +56,8 @@ struct SyntheticOptions {
 /// The three synthetic patterns: requester r owns [r, r+1) x footprint/requesters; its k-th
 /// access is at base + k x access_bytes (stream), base + k x stride (strided, wrapping in the
 /// slice) or a uniformly random access_bytes-aligned address in the whole footprint (random,
-/// xorshift64* from `seed`). Throws std::invalid_argument naming the bad knob.
+/// xorshift64* from `seed`). Throws std::invalid_argument naming the bad knob (also when
+/// the last entry's cycle would pass kMaxTraceCycle, or count kMaxTraceEntries).
 std::vector<TraceEntry> make_synthetic(const SyntheticOptions& o);
 
 }  // namespace lvbrt::sim

@@ -46,6 +46,7 @@ TraceReplay::TraceReplay(MemorySystem& system, std::span<const TraceEntry> trace
     retries_[u] = &l1_[u]->retries();
     hit_latency_[u] = l1_[u]->config().geometry.hit_latency;
   }
+  if (trace.size() > kMaxTraceEntries) throw std::invalid_argument("trace: more than 2^32 - 1 entries (32-bit tokens)");
   // Group the entries by requester (a counting sort that keeps file order in each group).
   std::vector<std::uint32_t> count(units, 0);
   for (const TraceEntry& e : trace) {
