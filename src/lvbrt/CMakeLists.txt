@@ -3,7 +3,7 @@
 configure_file(base/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lvbrt/base/version.h @ONLY)
 
 lvbrt_add_module(base
-  SOURCES base/diagnostics.cpp base/error.cpp
+  SOURCES base/diagnostics.cpp base/error.cpp base/file_bytes.cpp
   LIBS PUBLIC TBB::tbb)
 target_include_directories(lvbrt_base PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
@@ -18,7 +18,7 @@ lvbrt_add_module(scene
 
 lvbrt_add_module(io
   SOURCES io/aff_lexer.cpp io/aff_cursor.cpp io/aff_keyframes.cpp io/aff_reader.cpp io/ply_reader.cpp io/obj_reader.cpp
-          io/image_reader.cpp io/scene_loader.cpp io/file_bytes.cpp
+          io/image_reader.cpp io/scene_loader.cpp
   DEPENDS scene
   LIBS PRIVATE tinyobjloader::tinyobjloader PkgConfig::STB)
 

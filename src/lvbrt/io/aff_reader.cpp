@@ -10,7 +10,7 @@
 #include "lvbrt/io/aff_cursor.h"
 #include "lvbrt/io/aff_keyframes.h"
 #include "lvbrt/io/aff_lexer.h"
-#include "lvbrt/io/file_bytes.h"
+#include "lvbrt/base/file_bytes.h"
 #include "lvbrt/io/image_reader.h"
 #include "lvbrt/scene/tessellate.h"
 

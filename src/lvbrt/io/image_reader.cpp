@@ -7,7 +7,7 @@
 #include <stb_image.h>
 
 #include "lvbrt/base/error.h"
-#include "lvbrt/io/file_bytes.h"
+#include "lvbrt/base/file_bytes.h"
 
 namespace lvbrt {
 namespace {

@@ -15,7 +15,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "lvbrt/io/file_bytes.h"
+#include "lvbrt/base/file_bytes.h"
 
 namespace lvbrt {
 namespace {

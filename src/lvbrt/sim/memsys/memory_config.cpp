@@ -1,12 +1,11 @@
 #include "lvbrt/sim/memsys/memory_config.h"
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include <toml++/toml.h>
 
 #include "lvbrt/base/error.h"
+#include "lvbrt/base/file_bytes.h"
 #include "lvbrt/sim/dram/scheduler.h"
 
 namespace lvbrt::sim {
@@ -243,11 +242,7 @@ MemoryConfig parse_memory_config(std::string_view text, const std::string& sourc
 }
 
 MemoryConfig load_memory_config(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path.string(), 0}, "cannot read configuration file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_memory_config(ss.str(), path.string());
+  return parse_memory_config(read_file_bytes(path), path.string());
 }
 
 nlohmann::json to_json(const MemoryConfig& c) {

@@ -1,5 +1,6 @@
 #include "lvbrt/sim/memsys/trace.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cstring>
 #include <fstream>
@@ -7,6 +8,7 @@
 #include <stdexcept>
 
 #include "lvbrt/base/error.h"
+#include "lvbrt/base/file_bytes.h"
 
 namespace lvbrt::sim {
 namespace {
@@ -102,9 +104,11 @@ std::vector<TraceEntry> read_trace(std::istream& in, const std::string& source, 
   return read_text(in, source, requesters);
 }
 
+// Streamed, not read whole: a binary trace of 10^8 entries is 2.4 GB.
 std::vector<TraceEntry> read_trace(const std::filesystem::path& path, std::uint32_t requesters) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLoc{path.string(), 0}, "cannot read trace file");
+  if (!in) throw InputError(FileLoc{path.string(), 0}, std::string("cannot read trace file: ") + std::strerror(errno));
   return read_trace(in, path.string(), requesters);
 }
 
