@@ -28,7 +28,7 @@ data="$root/tests/data"
 mapfile -t aff < <(find "$data" -type f \( -name '*.aff' -o -name '*.aff.txt' \))
 mapfile -t ply < <(find "$data" -type f \( -name '*.ply' -o -name '*.ply.txt' \))
 mapfile -t trace < <(find "$data/sim" -type f -name '*_trace.*')
-mapfile -t config < <(find "$root/configs" "$data/sim" -type f -name '*.toml')
+mapfile -t config < <(find "$root/configs" "$data/sim" "$root/tests/sim/identity" -type f -name '*.toml')
 fuzz aff "${aff[@]}"
 fuzz ply "${ply[@]}"
 fuzz trace "${trace[@]}"
