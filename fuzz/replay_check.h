@@ -50,12 +50,11 @@ inline CheckedRun replay_checked(const sim::MemoryConfig& config, std::span<cons
   return out;
 }
 
-/// Replays `trace` (requesters must be below config.total_units()) and checks it; the
-/// configuration's own watchdog is widened to the default, since a short one legitimately
-/// aborts runs that wait on DRAM.
+/// Replays `trace` (requesters must be below config.total_units()) and checks it. The
+/// configuration's watchdog stays as given: the memory system raises a short one above the
+/// longest quiet stretch the configuration allows, so it may fire only on a hang.
 inline void check_replay(sim::MemoryConfig config, std::span<const sim::TraceEntry> trace) {
   if (trace.empty() || config.host_bytes() > kMaxHostBytes) return;
-  config.watchdog_cycles = std::max(config.watchdog_cycles, sim::MemoryConfig{}.watchdog_cycles);
   config.skip_idle = true;
   const CheckedRun skip = replay_checked(config, trace);
   if (skip.end_cycle > kMaxNoSkipCycles) return;

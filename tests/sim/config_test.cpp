@@ -67,6 +67,12 @@ TEST(MemoryConfig, UnknownKeysAndBadValuesGiveOneLineNamingKeyAndLine) {
   EXPECT_EQ(error_of("[frobnicate]\nx = 1\n"), "cfg.toml:1: frobnicate: unknown key");
   EXPECT_EQ(error_of("[sim]\nskip_idle = 1\n"), "cfg.toml:2: sim.skip_idle: expected true or false, got an integer");
   EXPECT_EQ(error_of("[dram]\nmap = \"RRBBCCSS\"\n"), "cfg.toml:2: dram.map: 2 bank bits (B) do not match nbk = 8");
+  // Default timing, tRFC 60, 4096-byte lines (128 atoms of 32 B, 2 cycles apart): the other
+  // parameters 126 + 60, turnarounds 7 + 15 + 20, burst 2, columns 256: 486 DRAM cycles.
+  EXPECT_EQ(error_of("[dram]\nrefresh = true\n[dram.timing]\ntREFI = 486\ntRFC = 60\n"),
+            "cfg.toml:4: dram.timing.tREFI: must be longer than 486 DRAM cycles (a request's worst path: the other timing "
+            "parameters added up), or refreshes can starve every request");
+  EXPECT_NO_THROW(parse_memory_config("[dram]\nrefresh = true\n[dram.timing]\ntREFI = 487\ntRFC = 60\n", "cfg.toml"));
   const std::string syntax = error_of("[dram\n");
   EXPECT_EQ(syntax.rfind("cfg.toml:1: ", 0), 0u) << syntax;
   for (const std::string& e : {error_of("[dram]\nx=1\n"), syntax}) EXPECT_EQ(e.find('\n'), std::string::npos) << e;

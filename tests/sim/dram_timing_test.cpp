@@ -202,7 +202,7 @@ TEST(DramTiming, WriteTurnaroundsFollowDerivedValues) {
 TEST(DramTiming, RefreshClosesBanksAndBlocksForTrfc) {
   DramConfig cfg = one_channel();
   cfg.refresh = true;
-  cfg.timing.tREFI = 400;
+  cfg.timing.tREFI = 700;  // the shortest interval validate() accepts with tRFC 60 is 487
   cfg.timing.tRFC = 60;
   const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
   std::vector<Item> items;

@@ -48,6 +48,32 @@ TEST(MemorySystem, HostBytesEstimatesWhatTheBuildAllocatesWithinAFactorOfTwo) {
 #endif
 }
 
+// Accepted configurations whose single requests take longer than the default watchdog
+// (1,000,000 core cycles) without any progress note: a huge extra latency, slow banks, a
+// DRAM clock 10^5 times slower than the core. Each aborted with a watchdog error before the
+// watchdog was raised to 4 x MemoryConfig::quiet_stretch_ps().
+TEST(MemorySystem, SlowButValidConfigurationsFinishUnderTheWatchdog) {
+  std::vector<std::pair<const char*, MemoryConfig>> configs(3);
+  configs[0].first = "extra_latency 2^30";
+  configs[0].second.dram.extra_latency = 1u << 30;
+  configs[1].first = "tRAS = tRC = 2^20";
+  configs[1].second.dram.timing.tRAS = configs[1].second.dram.timing.tRC = 1u << 20;
+  configs[2].first = "core 100 GHz, DRAM 1 MHz";
+  configs[2].second.core_mhz = 100000, configs[2].second.dram_mhz = 1;
+  // Two rows of one bank back to back (a conflict: PRE after tRAS, ACT after tRC), a hit.
+  const std::vector<TraceEntry> trace{{0, 0, 0}, {0, 1, 1u << 20}, {0, 2, 64}, {5, 0, 0}};
+  for (const auto& [name, cfg] : configs) {
+    SCOPED_TRACE(name);
+    MemorySystem system(cfg);
+    EXPECT_GE(system.engine().options().watchdog_ps, 4 * cfg.quiet_stretch_ps());
+    EXPECT_GT(4 * cfg.quiet_stretch_ps(), cfg.watchdog_cycles * system.core_clock().period_ps());  // the case is real
+    TraceReplay replay(system, trace, ReplayOptions{0, true});
+    EXPECT_NO_THROW(system.engine().run([&] { return replay.done(); }));
+    EXPECT_EQ(replay.answered(), trace.size());
+    EXPECT_TRUE(system.quiescent());
+  }
+}
+
 // One cold miss: L1 -> hop -> L2 lookup -> DRAM (closed bank) -> L2 -> hop -> L1 replay.
 TEST(MemorySystem, ColdMissLatencyIsTheSumOfItsParts) {
   for (std::uint32_t dram_mhz : {1000u, 800u}) {

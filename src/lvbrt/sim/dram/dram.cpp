@@ -29,6 +29,16 @@ std::string DramConfig::validate() const {
   for (const TimingParam& p : timing_params())
     if (timing.*p.member < p.min) return std::string("timing.") + p.name + ": must be at least " + std::to_string(p.min);
   if (refresh && (timing.tREFI == 0 || timing.tRFC == 0)) return "refresh: needs timing.tREFI and timing.tRFC above 0";
+  if (refresh) {
+    // A refresh due stops new commands until its banks reopen, and the next one is due tREFI
+    // after it: an interval shorter than a request's worst path (a line of the largest size
+    // the caches allow, 4096 B) could starve every request for good.
+    const DerivedTiming d = derive_timing(timing, burst_length, data_command_ratio, bus_bytes_per_chip, chips_per_channel);
+    const std::uint64_t window = worst_request_cycles(timing, d, (4096 + d.atom_bytes - 1) / d.atom_bytes);
+    if (timing.tREFI <= window)
+      return "timing.tREFI: must be longer than " + std::to_string(window) +
+             " DRAM cycles (a request's worst path: the other timing parameters added up), or refreshes can starve every request";
+  }
   try {
     AddressMap check(channels, channel_bit, map, timing.nbk);
   } catch (const std::invalid_argument& e) {

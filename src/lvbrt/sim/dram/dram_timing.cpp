@@ -40,4 +40,11 @@ DerivedTiming derive_timing(const DramTiming& t, std::uint32_t burst_length, std
   return d;
 }
 
+std::uint64_t worst_request_cycles(const DramTiming& t, const DerivedTiming& d, std::uint64_t atoms) {
+  std::uint64_t cycles = std::uint64_t{d.tRTW} + d.tWTR + d.tWTP + d.burst_cycles + atoms * d.col_to_col;
+  for (const TimingParam& p : timing_params())
+    if (p.member != &DramTiming::nbk && p.member != &DramTiming::tREFI) cycles += t.*p.member;
+  return cycles;
+}
+
 }  // namespace lvbrt::sim

@@ -49,6 +49,12 @@ struct DerivedTiming {
   std::uint32_t col_to_col;    ///< max(tCCD, burst_cycles): back-to-back column spacing
 };
 
+/// The longest one request of `atoms` column commands can keep a channel busy from a bank's
+/// worst state, in DRAM cycles: every timing parameter but nbk and tREFI (tRFC included: a
+/// refresh in the way), the turnarounds and the columns, added up. An upper bound, not a
+/// schedule: the refresh rule in DramConfig::validate and the memory system's watchdog use it.
+std::uint64_t worst_request_cycles(const DramTiming& t, const DerivedTiming& d, std::uint64_t atoms);
+
 /// Computes the derived values. BL/2 is the burst's length in command cycles on a DDR bus
 /// (data_command_ratio 2), which is how GPGPU-Sim writes it.
 DerivedTiming derive_timing(const DramTiming& t, std::uint32_t burst_length, std::uint32_t data_command_ratio,

@@ -1,11 +1,14 @@
 #include "lvbrt/sim/memsys/memory_config.h"
 
+#include <algorithm>
 #include <set>
 
 #include <toml++/toml.h>
 
 #include "lvbrt/base/error.h"
 #include "lvbrt/base/file_bytes.h"
+#include "lvbrt/sim/core/time.h"
+#include "lvbrt/sim/dram/dram_timing.h"
 #include "lvbrt/sim/dram/scheduler.h"
 
 namespace lvbrt::sim {
@@ -44,6 +47,19 @@ std::uint64_t MemoryConfig::host_bytes() const {
   }
   const std::uint64_t channel = 64 * std::uint64_t{dram.sched_queue} + 128 * std::uint64_t{dram.timing.nbk} + 1024;
   return total + dram.channels * channel;
+}
+
+std::uint64_t MemoryConfig::quiet_stretch_ps() const {
+  const DerivedTiming d = derive_timing(dram.timing, dram.burst_length, dram.data_command_ratio, dram.bus_bytes_per_chip,
+                                        dram.chips_per_channel);
+  std::uint64_t core_cycles = 4 + 2 * std::uint64_t{hop_latency};
+  std::uint64_t atoms = 1;
+  for (const UnitTypeMemory& u : units) {
+    core_cycles += u.l1.geometry.hit_latency + 2 * std::uint64_t{u.l2.geometry.hit_latency};
+    atoms = std::max<std::uint64_t>(atoms, (u.l2.geometry.line_bytes + d.atom_bytes - 1) / d.atom_bytes);
+  }
+  const std::uint64_t dram_cycles = worst_request_cycles(dram.timing, d, atoms) + dram.extra_latency;
+  return dram_cycles * ClockDomain::from_mhz(dram_mhz).period_ps() + core_cycles * ClockDomain::from_mhz(core_mhz).period_ps();
 }
 
 namespace {

@@ -32,7 +32,9 @@ struct MemoryConfig {
   std::uint32_t hop_latency = 1;  ///< L1 <-> L2 travel, core cycles
   DramConfig dram;
   bool skip_idle = true;
-  std::uint64_t watchdog_cycles = 1'000'000;  ///< core cycles without progress before abort
+  /// Core cycles without progress before abort; MemorySystem raises it to four times the
+  /// longest stretch without progress the configuration allows (quiet_stretch_ps()).
+  std::uint64_t watchdog_cycles = 1'000'000;
 
   /// Total units over all types; requesters of a trace are numbered trv, then list, then ist.
   std::uint32_t total_units() const;
@@ -41,6 +43,14 @@ struct MemoryConfig {
   /// factor of two, a test checks; the trace and its replay state come on top). Lets a
   /// driver refuse a configuration the machine cannot hold before building it.
   std::uint64_t host_bytes() const;
+  /// An upper bound on how long a run that moves can go without a progress note (an answer,
+  /// a replay start, an L2 fill, a DRAM slot freed), in picoseconds: one request's worst path
+  /// through an idle system, every DRAM timing parameter, turnaround and extra_latency added
+  /// up (a bank's worst state, a refresh in the way), plus its core-side hops and lookups.
+  /// While requests wait behind others, those others make progress, so a longer quiet
+  /// stretch is a hang. With slow DRAM timing, a large extra_latency or a DRAM clock much
+  /// slower than the core, it passes the default watchdog.
+  std::uint64_t quiet_stretch_ps() const;
   /// Table 2: TRV x24 8 KB 2-way / L2 128 KB 2-way; LIST x12 4 KB / 32 KB; IST x12 16 KB 4-way / 128 KB.
   static std::array<UnitTypeMemory, 3> default_units();
 };

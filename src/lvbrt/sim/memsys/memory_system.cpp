@@ -4,11 +4,21 @@
 
 namespace lvbrt::sim {
 
+namespace {
+
+// The watchdog is there to catch hangs, so it never fires on a stretch the configuration
+// itself can make quiet (MemoryConfig::quiet_stretch_ps), with room to spare.
+EngineOptions engine_options(const MemoryConfig& config, ClockDomain core) {
+  return {config.skip_idle, std::max(config.watchdog_cycles * core.period_ps(), 4 * config.quiet_stretch_ps())};
+}
+
+}  // namespace
+
 MemorySystem::MemorySystem(const MemoryConfig& config)
     : config_(config),
       core_(ClockDomain::from_mhz(config.core_mhz)),
       dram_clock_(ClockDomain::from_mhz(config.dram_mhz)),
-      engine_(EngineOptions{config.skip_idle, config.watchdog_cycles * core_.period_ps()}) {
+      engine_(engine_options(config, core_)) {
   dram_ = std::make_unique<Dram>(config.dram, dram_clock_, stats_, "dram");
   for (std::size_t t = 0; t < config.units.size(); ++t) {
     const UnitTypeMemory& u = config.units[t];
