@@ -6,11 +6,11 @@
 #include <unordered_map>
 
 #include "lvbrt/base/error.h"
+#include "lvbrt/base/file_bytes.h"
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/io/aff_cursor.h"
 #include "lvbrt/io/aff_keyframes.h"
 #include "lvbrt/io/aff_lexer.h"
-#include "lvbrt/base/file_bytes.h"
 #include "lvbrt/io/image_reader.h"
 #include "lvbrt/scene/tessellate.h"
 

@@ -34,13 +34,14 @@ std::uint32_t MemoryConfig::total_units() const {
 // The per-item sizes are the structures' own: a tag way is a tag and an LRU stamp (16 B); a
 // parked requester is a 16-byte run in the RAB, a 24-byte slot in the response queue and a
 // 16-byte one in the retry queue; an L2 waiter is a 4-byte L1 index. Per row or MSHR entry
-// 128 B covers the entry, its hash buckets and its request, fill and return queue slots.
+// 128 B covers the entry, its hash buckets and its request, fill and return queue slots;
+// 1 KiB per L1 its object (under 800 B) and the vectors' headers.
 std::uint64_t MemoryConfig::host_bytes() const {
   std::uint64_t total = 0;
   for (const UnitTypeMemory& u : units) {
     const std::uint64_t l1_ways = u.l1.geometry.size_bytes / u.l1.geometry.line_bytes;
     const std::uint64_t parked = std::uint64_t{u.l1.rab_rows} * u.l1.rays_per_row;
-    const std::uint64_t l1 = sizeof(void*) * 128 + 16 * l1_ways + (16 + 24 + 16) * parked + 128 * std::uint64_t{u.l1.rab_rows};
+    const std::uint64_t l1 = 1024 + 16 * l1_ways + (16 + 24 + 16) * parked + 128 * std::uint64_t{u.l1.rab_rows};
     const std::uint64_t l2_ways = u.l2.geometry.size_bytes / u.l2.geometry.line_bytes;
     const std::uint64_t l2 = 16 * l2_ways + 4 * std::uint64_t{u.l2.mshrs} * u.l2.mshr_merge + 128 * std::uint64_t{u.l2.mshrs};
     total += u.count * l1 + l2;
