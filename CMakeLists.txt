@@ -41,6 +41,7 @@ add_subdirectory(apps/lvbrt)
 if(LVBRT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)  # the tests' exact reference
   add_subdirectory(tests)
 endif()
 if(LVBRT_BUILD_BENCH)

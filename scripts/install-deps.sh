@@ -12,6 +12,8 @@ packages=(
   libtinyobjloader-dev libembree-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the tests' exact ray reference (rational arithmetic)
+  libgmp-dev
   # fuzzing (libFuzzer ships with clang's runtime)
   clang libclang-rt-14-dev
   # scripts/paper-tables.sh formats its tables with Python

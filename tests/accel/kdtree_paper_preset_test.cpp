@@ -40,7 +40,7 @@ TEST(KdTreePaperPreset, BunnyLeafRatio) {
 
 // Paper: 30,660 leaves for 102,142 triangles.
 TEST(KdTreePaperPreset, KitchenLeafRatio) {
-  LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen.aff");
+  LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen_paper.aff");
   expect_paper_granularity(path, {30660.0 / 102142, 0.298});
 }
 

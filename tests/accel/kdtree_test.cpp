@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -10,6 +11,7 @@
 #include "lvbrt/base/error.h"
 
 #include "support/random_geometry.h"
+#include "support/ray_judge.h"
 
 namespace lvbrt {
 namespace {
@@ -25,48 +27,44 @@ using testing::random_rays;
 using testing::random_soup;
 using testing::Rng;
 
-// Reference: every triangle, nearest t, ties to the lower index.
-RayHit brute_force(std::span<const TriangleVertices> tris, const Ray& ray) {
-  RayHit best;
-  best.t = ray.tmax;
-  const WatertightRay w(ray);
-  for (std::uint32_t i = 0; i < tris.size(); ++i) {
-    TriangleHit h;
-    if (!intersect_watertight(w, tris[i], ray.tmin, best.t, h)) continue;
-    if (!best.hit() || h.t < best.t) {
-      best.t = h.t;
-      best.triangle = i;
-    }
-  }
-  return best;
+// The exact reference (support/ray_judge.h): the tree's closest hit must be an exactly
+// closest triangle with t within the watertight test's own error bound (which the bound
+// thereby checks), or differ from it only by an edge the exact ray passes within rounding of.
+// Returns whether it was the latter.
+bool expect_exact_closest(std::span<const TriangleVertices> tris, const Ray& ray, const RayHit& got) {
+  const testing::Judgement j = testing::judge_closest(tris, ray, got);
+  EXPECT_NE(j.verdict, testing::Verdict::kWrong) << j.detail;
+  return j.verdict == testing::Verdict::kBesideEdge;
 }
 
 void expect_matches_brute_force(std::span<const TriangleVertices> tris, std::span<const Ray> rays,
                                 const KdTreeConfig& config = {}) {
   const KdTree tree = KdTree::build(tris, config);
-  std::size_t hits = 0;
+  std::size_t hits = 0, beside_edge = 0;
   for (std::size_t i = 0; i < rays.size(); ++i) {
-    const RayHit ref = brute_force(tris, rays[i]);
+    SCOPED_TRACE("ray " + std::to_string(i));
     const RayHit got = tree.intersect(rays[i]);
-    ASSERT_EQ(got.hit(), ref.hit()) << "ray " << i;
-    ASSERT_EQ(tree.occluded(rays[i]), ref.hit()) << "ray " << i;
-    if (!ref.hit()) continue;
+    beside_edge += expect_exact_closest(tris, rays[i], got);
+    if (::testing::Test::HasFailure()) return;
+    ASSERT_EQ(tree.occluded(rays[i]), got.hit());
+    if (!got.hit()) continue;
     ++hits;
-    ASSERT_EQ(got.triangle, ref.triangle) << "ray " << i;
-    ASSERT_EQ(got.t, ref.t) << "ray " << i;
     // The hit lies in the cell of the leaf that reports it.
     ASSERT_NE(got.leaf, kNoHit);
     const Vec3f p = rays[i].org + rays[i].dir * got.t;
     const Aabbf& cell = tree.leaves()[got.leaf].cell;
     const float tol = tree.confirm_tolerance();
     for (int k = 0; k < 3; ++k) {
-      ASSERT_GE(p[k], cell.lo[k] - tol) << "ray " << i;
-      ASSERT_LE(p[k], cell.hi[k] + tol) << "ray " << i;
+      ASSERT_GE(p[k], cell.lo[k] - tol);
+      ASSERT_LE(p[k], cell.hi[k] + tol);
     }
   }
   if (tris.size() >= 100) {
     EXPECT_GT(hits, rays.size() / 20) << "the workload should hit something";
   }
+  std::printf("  %zu rays, %zu hits, %zu given to the triangle beside an edge\n", rays.size(), hits, beside_edge);
+  // Random rays never pass that close to an edge: every answer here is the exact one.
+  EXPECT_EQ(beside_edge, 0u);
 }
 
 TEST(KdTreeBruteForce, RandomSoupsOfSeveralSizes) {
@@ -102,7 +100,7 @@ std::vector<TriangleVertices> plane_grid(int n, float z = 0) {
 TEST(KdTreeDegenerate, CoplanarGridIsWatertightThroughEdgesAndVertices) {
   const auto tris = plane_grid(16);
   const KdTree tree = KdTree::build(tris);
-  std::size_t rays = 0;
+  std::size_t rays = 0, beside_edge = 0;
   // Rays aimed exactly at grid vertices, edge midpoints and cell centres, from random origins.
   Rng rng(3);
   for (int i = 0; i <= 32; ++i)
@@ -112,15 +110,17 @@ TEST(KdTreeDegenerate, CoplanarGridIsWatertightThroughEdgesAndVertices) {
       Ray r;
       r.org = Vec3f{rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(0.5f, 2)};
       r.dir = target - r.org;
-      const RayHit ref = brute_force(tris, r);
-      ASSERT_TRUE(ref.hit()) << "watertightness: ray through (" << target.x << ", " << target.y << ")";
       const RayHit got = tree.intersect(r);
-      ASSERT_TRUE(got.hit());
-      ASSERT_EQ(got.triangle, ref.triangle);
+      ASSERT_TRUE(got.hit()) << "watertightness: ray through (" << target.x << ", " << target.y << ")";
+      beside_edge += expect_exact_closest(tris, r, got);
+      if (::testing::Test::HasFailure()) return;
       ASSERT_TRUE(tree.occluded(r));
       ++rays;
     }
   EXPECT_GT(rays, 900u);
+  // The float direction misses the aimed-at edge or vertex by rounding: the watertight test
+  // gives such a ray to either side, so this is common here (and only here).
+  std::printf("  %zu rays, %zu given to the triangle beside an edge\n", rays, beside_edge);
 }
 
 TEST(KdTreeDegenerate, StackedPlanesAxisAlignedBoxesAndSplitPlaneTriangles) {

@@ -483,24 +483,61 @@ TEST(AffSharedScenes, KitchenCameraPoseAtKeyTimes) {
   }
 }
 
+// Version 2 of robots_paper.aff (the shared scenes' README): BART's first frame as a fixed view,
+// the sun under the sky ceiling and five street lamps; the expected values are the file's text.
 TEST(AffSharedScenes, RobotsPaperCounts) {
   LVBRT_REQUIRE_SCENE(path, "bart/robots/robots_paper.aff");
   Diagnostics diag;
   const SceneDescription d = load_scene(path.string(), LoadOptions{}, diag);
   EXPECT_EQ(d.stats.triangles_in_files, 71708u);
   EXPECT_EQ(d.stats.zero_area_dropped, 128u);
-  EXPECT_EQ(d.lights.size(), 6u);
   EXPECT_EQ(d.camera_animation, kNoIndex);
   // No camera keys: the camera is the `v` block at any time.
   const Camera c = d.camera_at(17.0);
-  EXPECT_EQ(c.from, (Vec3d{20, 15, 20}));
-  EXPECT_EQ(c.at, (Vec3d{19.375305, 14.531477, 19.375307}));
-  EXPECT_EQ(c.up, (Vec3d{0, 1, 0}));
+  EXPECT_EQ(c.from, (Vec3d{-3.5, 2, -203}));
+  EXPECT_EQ(c.at, (Vec3d{-3.441188026344123, 2.0987074834135018, -203.99337706057312}));
+  EXPECT_EQ(c.up, (Vec3d{-0.005842850726365461, 0.9951164919919823, 0.09853440242352207}));
   EXPECT_DOUBLE_EQ(c.fov_y_deg, 36.869890479389504);
   EXPECT_EQ(c.width, 1920);
   EXPECT_EQ(c.height, 1080);
+  const std::vector<PointLight> lights = d.lights_at(0);
+  ASSERT_EQ(lights.size(), 6u);
+  const Vec3d positions[6] = {{1, 225, 1}, {10.5, 6, -214}, {-10.5, 6, -246}, {10.5, 6, -275}, {-20, 6, -312.8},
+                              {0, 8, -365}};
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(lights[i].position, positions[i]);
+    EXPECT_EQ(lights[i].color, i == 0 ? (Rgb{1, 1, 1}) : (Rgb{0.8f, 0.7f, 0.5f}));
+  }
   const Scene s = snapshot(d, 0);
   EXPECT_EQ(s.triangles.size(), 71708u - 128u);
+}
+
+// kitchen_paper.aff: kitchen.aff's geometry at 1920x1080 with its first five lights.
+TEST(AffSharedScenes, KitchenPaperCounts) {
+  LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen_paper.aff");
+  LVBRT_REQUIRE_SCENE(full_path, "bart/kitchen/kitchen.aff");
+  Diagnostics diag, full_diag;
+  const SceneDescription d = load_scene(path.string(), LoadOptions{}, diag);
+  const SceneDescription full = load_scene(full_path.string(), LoadOptions{}, full_diag);
+  EXPECT_EQ(d.stats.triangles_in_files, 110561u);
+  EXPECT_EQ(d.stats.zero_area_dropped, 41u);
+  // The same `k camera` path as kitchen.aff (the view at t = 0 is its start), at 1920x1080.
+  ASSERT_NE(d.camera_animation, kNoIndex);
+  for (double t : {0.0, 5.0, 12.5}) {
+    const Camera c = d.camera_at(t), f = full.camera_at(t);
+    EXPECT_EQ(c.from, f.from) << t;
+    EXPECT_EQ(c.at, f.at) << t;
+    EXPECT_EQ(c.up, f.up) << t;
+    EXPECT_EQ(c.width, 1920);
+    EXPECT_EQ(c.height, 1080);
+    EXPECT_EQ(f.width, 800);
+  }
+  const std::vector<PointLight> lights = d.lights_at(0), all = full.lights_at(0);
+  ASSERT_EQ(lights.size(), 5u);
+  ASSERT_EQ(all.size(), 6u);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(lights[i], all[i]) << i;  // the first five, in file order
+  EXPECT_EQ(snapshot(d, 0).positions, snapshot(full, 0).positions);
 }
 
 TEST(AffSharedScenes, BunnyAffCounts) {

@@ -298,7 +298,8 @@ TEST(LvbSharedScenes, Kitchen) {
 }
 TEST(LvbSharedScenes, RobotsPaper) {
   LVBRT_REQUIRE_SCENE(path, "bart/robots/robots_paper.aff");
-  // Robots' axis lights cull a large share of leaves (the paper's Table 4: ~58%).
+  // The street lamps see many leaves unobstructed (tight bounds, default tree: 5-32% of the
+  // shadow tests culled); this coarse tree still culls some.
   EXPECT_GT(shared_scene_agreement(path.string()), 0u);
 }
 TEST(LvbSharedScenes, BunnyAff) {

@@ -57,7 +57,8 @@ class KdTree {
   /// count). Triangles with non-finite corners are left out.
   static KdTree build(std::span<const TriangleVertices> triangles, const KdTreeConfig& config = {});
 
-  /// Closest hit on [ray.tmin, ray.tmax]; ties in t go to the lower triangle index.
+  /// Closest hit on [ray.tmin, ray.tmax], in exact arithmetic's order of t (near ties are
+  /// ordered in double); exact ties go to the lower triangle index.
   RayHit intersect(const Ray& ray) const;
   /// Whether anything is hit on [ray.tmin, ray.tmax] (stops at the first hit).
   bool occluded(const Ray& ray) const;

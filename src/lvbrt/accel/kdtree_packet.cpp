@@ -255,7 +255,8 @@ std::array<T, W> make_lanes(std::span<const Ray* const> rays) {
 
 // The watertight test (triangle.h) of one triangle against all lanes: the same operations in
 // the same order, the per-ray axis permutation done by selects. Lanes whose edge functions are
-// exactly zero take the scalar function (its double-precision recomputation) instead.
+// exactly zero, or whose t lies within its rounding error of a segment end, take the scalar
+// function (its double-precision recomputations) instead.
 struct PacketWatertight {
   VFloat org[3];
   VMask kx, ky, kz;
@@ -283,37 +284,61 @@ struct PacketWatertight {
 
   static VFloat pick(const VFloat (&v)[3], VMask k) { return k == 0 ? v[0] : (k == 1 ? v[1] : v[2]); }
 
-  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v filled for them.
-  unsigned test(const TriangleVertices& tri, unsigned lanes, VFloat tmax, std::span<const Ray* const> rays, VFloat& t_out,
-                VFloat& u_out, VFloat& v_out) const {
+  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v, err filled for them. `ends`: lanes
+  // (-1) whose tmax is their segment's end (intersect_watertight's tmax_is_segment_end).
+  unsigned test(const TriangleVertices& tri, unsigned lanes, VFloat tmax, VMask ends, std::span<const Ray* const> rays,
+                VFloat& t_out, VFloat& u_out, VFloat& v_out, VFloat& err_out) const {
     const VFloat A[3] = {splat(tri.a.x) - org[0], splat(tri.a.y) - org[1], splat(tri.a.z) - org[2]};
     const VFloat B[3] = {splat(tri.b.x) - org[0], splat(tri.b.y) - org[1], splat(tri.b.z) - org[2]};
     const VFloat C[3] = {splat(tri.c.x) - org[0], splat(tri.c.y) - org[1], splat(tri.c.z) - org[2]};
     const VFloat Akz = pick(A, kz), Bkz = pick(B, kz), Ckz = pick(C, kz);
-    const VFloat ax = pick(A, kx) - sx * Akz, ay = pick(A, ky) - sy * Akz;
-    const VFloat bx = pick(B, kx) - sx * Bkz, by = pick(B, ky) - sy * Bkz;
-    const VFloat cx = pick(C, kx) - sx * Ckz, cy = pick(C, ky) - sy * Ckz;
+    const VFloat Akx = pick(A, kx), Bkx = pick(B, kx), Ckx = pick(C, kx);
+    const VFloat Aky = pick(A, ky), Bky = pick(B, ky), Cky = pick(C, ky);
+    const VFloat sa = sx * Akz, ta = sy * Akz, sb = sx * Bkz, tb = sy * Bkz, sc = sx * Ckz, tc = sy * Ckz;
+    const VFloat ax = Akx - sa, ay = Aky - ta;
+    const VFloat bx = Bkx - sb, by = Bky - tb;
+    const VFloat cx = Ckx - sc, cy = Cky - tc;
     const VFloat u = cx * by - cy * bx;
     const VFloat v = ax * cy - ay * cx;
     const VFloat w = bx * ay - by * ax;
     const VFloat zero = splat(0.0f);
-    const unsigned exact = lanes & lane_bits((u == zero) | (v == zero) | (w == zero));
+    unsigned scalar = lanes & lane_bits((u == zero) | (v == zero) | (w == zero));
     const VMask outside = ((u < zero) | (v < zero) | (w < zero)) & ((u > zero) | (v > zero) | (w > zero));
     const VFloat det = u + v + w;
-    const VFloat t_scaled = u * (sz * Akz) + v * (sz * Bkz) + w * (sz * Ckz);
+    const unsigned candidates = lanes & ~scalar & lane_bits(~outside & (det != zero));
+    unsigned hits = 0;
+    // Lanes through the scalar function: exactly zero edge functions, t next to a segment end.
+    const auto through_scalar = [&](unsigned which) {
+      for_each_lane(which, [&](int i) {
+        TriangleHit h;
+        if (!intersect_watertight(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], h, ends[i] != 0)) return;
+        hits |= 1u << i;
+        t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v, err_out[i] = h.err;
+      });
+    };
+    if (!candidates) {
+      through_scalar(scalar);
+      return hits;
+    }
+    const VFloat az = sz * Akz, bz = sz * Bkz, cz = sz * Ckz;
+    const VFloat t_scaled = u * az + v * bz + w * cz;
     const VFloat inv_det = splat(1.0f) / det;
     const VFloat t = t_scaled * inv_det;
-    const VMask inside_interval = (t >= tmin) & (t <= tmax);
-    unsigned hits = lanes & ~exact & lane_bits(~outside & (det != zero) & inside_interval);
+    // Lanes whose t is within its rounding error of a segment end take the scalar test, which
+    // refines t in double (the same bound, the same operations).
+    const VFloat err = watertight_t_error(vabs(Akx) + vabs(sa), vabs(Bkx) + vabs(sb), vabs(Ckx) + vabs(sc),
+                                          vabs(Aky) + vabs(ta), vabs(Bky) + vabs(tb), vabs(Cky) + vabs(tc), ax, bx, cx, ay,
+                                          by, cy, az, bz, cz, u, v, w, t, inv_det, 0x1p-24f, vabs, vmax);
+    const VMask near_end = ~(vabs(t - tmin) > err) | (ends & ~(vabs(t - tmax) > err));
+    scalar |= candidates & lane_bits(near_end);
+    // Lanes whose tmax is a closest hit so far also take hits that may come before it.
+    const VMask inside_interval = (t >= tmin) & (ends ? t <= tmax : t - err <= tmax);
+    hits = candidates & ~scalar & lane_bits(inside_interval);
     t_out = t;
+    err_out = err;
     u_out = v * inv_det;
     v_out = w * inv_det;
-    for_each_lane(exact, [&](int i) {
-      TriangleHit h;
-      if (!intersect_watertight(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], h)) return;
-      hits |= 1u << i;
-      t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v;
-    });
+    through_scalar(scalar);
     return hits;
   }
 };
@@ -329,9 +354,9 @@ struct AnyHitLeaves {
   VMask visit(std::uint32_t node, unsigned lanes) {
     const TriangleVertices* triangles = tree.triangles().data();
     unsigned hit = 0;
-    VFloat t, u, v;
+    VFloat t, u, v, err;
     for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
-      const unsigned h = wray.test(triangles[tri], lanes, tmax, rays, t, u, v);
+      const unsigned h = wray.test(triangles[tri], lanes, tmax, VMask{} - 1, rays, t, u, v, err);
       hit |= h;
       lanes &= ~h;
       if (!lanes) break;
@@ -348,7 +373,8 @@ struct ClosestHitLeaves {
   std::span<const Ray* const> rays;
   const PacketWatertight& wray;
   std::array<ClosestHitState, W>& states;
-  VFloat best_t;
+  VFloat best_t;    // each lane's frontier()
+  VMask no_hit{};   // lanes without a hit yet (-1): their best_t is still the segment's end
 
   VFloat far() const { return best_t; }
   // closest_hit_in_leaf for every lane, triangle by triangle across the lanes: each lane sees
@@ -357,11 +383,13 @@ struct ClosestHitLeaves {
     const std::uint32_t leaf = tree.leaf_id(node);
     const Aabbf& cell = tree.leaves()[leaf].cell;
     const TriangleVertices* triangles = tree.triangles().data();
-    VFloat t, u, v;
+    VFloat t, u, v, err;
     for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
-      const unsigned hit = wray.test(triangles[tri], lanes, best_t, rays, t, u, v);
+      const unsigned hit = wray.test(triangles[tri], lanes, best_t, no_hit, rays, t, u, v, err);
       for_each_lane(hit, [&](int l) {
-        if (states[l].offer(tree, *rays[l], TriangleHit{t[l], u[l], v[l]}, tri, leaf, cell)) best_t[l] = t[l];
+        if (!states[l].offer(tree, *rays[l], TriangleHit{t[l], u[l], v[l], err[l]}, tri, leaf, cell)) return;
+        best_t[l] = states[l].frontier();
+        no_hit[l] = 0;
       });
     }
     return VMask{};
@@ -385,8 +413,8 @@ void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std:
   const PacketWatertight wray(p, rays);
   std::array<ClosestHitState, W> states = make_lanes<ClosestHitState>(rays);
   VFloat best_t = splat(0.0f);
-  for (int i = 0; i < W; ++i) best_t[i] = states[i].best.t;
-  ClosestHitLeaves leaves{tree, rays, wray, states, best_t};
+  for (int i = 0; i < W; ++i) best_t[i] = states[i].frontier();
+  ClosestHitLeaves leaves{tree, rays, wray, states, best_t, VMask{} - 1};
   const unsigned dropped = lane_bits(traverse_packet<true>(tree, p, leaves));
   for (std::size_t i = 0; i < rays.size(); ++i) {
     if (dropped & (1u << i)) {

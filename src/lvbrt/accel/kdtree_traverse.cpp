@@ -92,7 +92,7 @@ RayHit intersect_single(const KdTree& tree, const Ray& ray) {
         closest_hit_in_leaf(tree, ray, wray, node, state);
         return true;
       },
-      [&] { return state.best.t; });
+      [&] { return state.frontier(); });
   if (!state.best.hit()) state.best.t = ray.tmax;
   return state.best;
 }

@@ -70,20 +70,27 @@ inline bool root_interval(const KdTree& tree, const Ray& ray, const Vec3f& inv_d
   return true;
 }
 
-/// The closest hit so far and whether its leaf contains the hit point.
+/// The closest hit so far and whether its leaf contains the hit point. Hits are ordered by t;
+/// two whose t lie within their error bounds of each other (coincident or crossing surfaces)
+/// are ordered by their t recomputed in double, and those equal within double's error bounds
+/// too (an exact tie: a shared edge or vertex) by the lower triangle index.
 struct ClosestHitState {
   RayHit best;
+  float err = 0;  // best.t's rounding-error bound (TriangleHit::err)
   bool confirmed = false;
   explicit ClosestHitState(const Ray& ray) { best.t = ray.tmax; }
 
+  /// The farthest t at which a hit may still come before the best one: the far end of the
+  /// traversal and of the triangle tests (the segment's end while there is no hit).
+  float frontier() const { return best.t + err; }
+
   /// Offers hit `h` of triangle `tri`, found in leaf `leaf` whose cell is `cell`; returns
-  /// whether it became the best. Ties in t go to the lower triangle index; the recorded leaf
-  /// is the first visited leaf whose cell holds the hit point.
+  /// whether it became the best. The recorded leaf is the first visited leaf whose cell holds
+  /// the hit point.
   bool offer(const KdTree& tree, const Ray& ray, const TriangleHit& h, std::uint32_t tri, std::uint32_t leaf,
              const Aabbf& cell) {
-    const bool closer = h.t < best.t || (h.t == best.t && tri < best.triangle) || !best.hit();
-    const bool same = h.t == best.t && tri == best.triangle;
-    if (!closer && !(same && !confirmed)) return false;
+    const bool same = best.hit() && tri == best.triangle;
+    if (same ? confirmed : best.hit() && !before_best(tree, ray, h, tri)) return false;
     const Vec3f p = ray.org + ray.dir * h.t;
     const bool here = inside_widened(cell, p, tree.confirm_tolerance());
     if (same && !here) return false;  // already recorded elsewhere; this leaf is no better
@@ -92,8 +99,21 @@ struct ClosestHitState {
     best.v = h.v;
     best.triangle = tri;
     best.leaf = leaf;
+    err = h.err;
     confirmed = here;
     return true;
+  }
+
+ private:
+  bool before_best(const KdTree& tree, const Ray& ray, const TriangleHit& h, std::uint32_t tri) const {
+    if (h.t + h.err < best.t - err) return true;
+    if (h.t - h.err > best.t + err) return false;
+    const WatertightRay wray(ray);  // a near tie: rare, so the ray's constants are rebuilt here
+    const RefinedT a = watertight_t_double(wray, tree.triangles()[tri]);
+    const RefinedT b = watertight_t_double(wray, tree.triangles()[best.triangle]);
+    if (a.t + a.err < b.t - b.err) return true;
+    if (b.t + b.err < a.t - a.err) return false;
+    return tri < best.triangle;  // equal within double rounding too: taken as an exact tie
   }
 };
 
@@ -105,7 +125,8 @@ inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const Watert
   const TriangleVertices* triangles = tree.triangles().data();
   for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
     TriangleHit h;
-    if (intersect_watertight(wray, triangles[tri], ray.tmin, state.best.t, h)) state.offer(tree, ray, h, tri, leaf, cell);
+    if (intersect_watertight(wray, triangles[tri], ray.tmin, state.frontier(), h, !state.best.hit()))
+      state.offer(tree, ray, h, tri, leaf, cell);
   }
   // No early exit here: leaf intervals overlap by the rounding allowance, so a later leaf may
   // still hold a hit a few ulps closer; the traversal skips every node whose interval starts
