@@ -284,61 +284,87 @@ struct PacketWatertight {
 
   static VFloat pick(const VFloat (&v)[3], VMask k) { return k == 0 ? v[0] : (k == 1 ? v[1] : v[2]); }
 
-  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v, err filled for them. `ends`: lanes
-  // (-1) whose tmax is their segment's end (intersect_watertight's tmax_is_segment_end).
-  unsigned test(const TriangleVertices& tri, unsigned lanes, VFloat tmax, VMask ends, std::span<const Ray* const> rays,
-                VFloat& t_out, VFloat& u_out, VFloat& v_out, VFloat& err_out) const {
+  // The sheared corners and edge functions of one triangle for all lanes (Sheared and the edge
+  // functions of intersect_watertight, the same operations per lane).
+  struct Edges {
+    VFloat Akx, Bkx, Ckx, Aky, Bky, Cky, Akz, Bkz, Ckz;
+    VFloat sa, ta, sb, tb, sc, tc;
+    VFloat ax, ay, bx, by, cx, cy;
+    VFloat u, v, w;
+  };
+  [[gnu::always_inline]] Edges edges(const TriangleVertices& tri) const {
     const VFloat A[3] = {splat(tri.a.x) - org[0], splat(tri.a.y) - org[1], splat(tri.a.z) - org[2]};
     const VFloat B[3] = {splat(tri.b.x) - org[0], splat(tri.b.y) - org[1], splat(tri.b.z) - org[2]};
     const VFloat C[3] = {splat(tri.c.x) - org[0], splat(tri.c.y) - org[1], splat(tri.c.z) - org[2]};
-    const VFloat Akz = pick(A, kz), Bkz = pick(B, kz), Ckz = pick(C, kz);
-    const VFloat Akx = pick(A, kx), Bkx = pick(B, kx), Ckx = pick(C, kx);
-    const VFloat Aky = pick(A, ky), Bky = pick(B, ky), Cky = pick(C, ky);
-    const VFloat sa = sx * Akz, ta = sy * Akz, sb = sx * Bkz, tb = sy * Bkz, sc = sx * Ckz, tc = sy * Ckz;
-    const VFloat ax = Akx - sa, ay = Aky - ta;
-    const VFloat bx = Bkx - sb, by = Bky - tb;
-    const VFloat cx = Ckx - sc, cy = Cky - tc;
-    const VFloat u = cx * by - cy * bx;
-    const VFloat v = ax * cy - ay * cx;
-    const VFloat w = bx * ay - by * ax;
+    Edges e;
+    e.Akz = pick(A, kz), e.Bkz = pick(B, kz), e.Ckz = pick(C, kz);
+    e.Akx = pick(A, kx), e.Bkx = pick(B, kx), e.Ckx = pick(C, kx);
+    e.Aky = pick(A, ky), e.Bky = pick(B, ky), e.Cky = pick(C, ky);
+    e.sa = sx * e.Akz, e.ta = sy * e.Akz, e.sb = sx * e.Bkz, e.tb = sy * e.Bkz, e.sc = sx * e.Ckz, e.tc = sy * e.Ckz;
+    e.ax = e.Akx - e.sa, e.ay = e.Aky - e.ta;
+    e.bx = e.Bkx - e.sb, e.by = e.Bky - e.tb;
+    e.cx = e.Ckx - e.sc, e.cy = e.Cky - e.tc;
+    e.u = e.cx * e.by - e.cy * e.bx;
+    e.v = e.ax * e.cy - e.ay * e.cx;
+    e.w = e.bx * e.ay - e.by * e.ax;
+    return e;
+  }
+
+  // Hit lanes among `lanes` for t in [tmin, tmax]; t, u, v, err filled for them. `ends`: lanes
+  // (-1) whose tmax is their segment's end (intersect_watertight's tmax_is_segment_end).
+  [[gnu::noinline]] unsigned test(const TriangleVertices& tri, unsigned lanes, const VFloat& tmax,
+                                       const VMask& ends, std::span<const Ray* const> rays, VFloat& t_out,
+                                       VFloat& u_out, VFloat& v_out, VFloat& err_out) const {
+    const Edges e = edges(tri);
     const VFloat zero = splat(0.0f);
-    unsigned scalar = lanes & lane_bits((u == zero) | (v == zero) | (w == zero));
-    const VMask outside = ((u < zero) | (v < zero) | (w < zero)) & ((u > zero) | (v > zero) | (w > zero));
-    const VFloat det = u + v + w;
-    const unsigned candidates = lanes & ~scalar & lane_bits(~outside & (det != zero));
+    const unsigned scalar = lanes & lane_bits((e.u == zero) | (e.v == zero) | (e.w == zero));
+    const VMask outside =
+        ((e.u < zero) | (e.v < zero) | (e.w < zero)) & ((e.u > zero) | (e.v > zero) | (e.w > zero));
+    const unsigned candidates = lanes & ~scalar & lane_bits(~outside & (e.u + e.v + e.w != zero));
+    if (!(candidates | scalar)) return 0;
+    return finish(tri, e, candidates, scalar, tmax, ends, rays, t_out, u_out, v_out, err_out);
+  }
+
+  // t, error bounds and decisions for the candidate lanes (the scalar test's operations per
+  // lane); the scalar function for lanes with an exactly zero edge function.
+  [[gnu::always_inline]] unsigned finish(const TriangleVertices& tri, const Edges& e, unsigned candidates,
+                                         unsigned scalar, const VFloat& tmax, const VMask& ends,
+                                         std::span<const Ray* const> rays, VFloat& t_out, VFloat& u_out,
+                                         VFloat& v_out, VFloat& err_out) const {
     unsigned hits = 0;
-    // Lanes through the scalar function: exactly zero edge functions, t next to a segment end.
-    const auto through_scalar = [&](unsigned which) {
-      for_each_lane(which, [&](int i) {
-        TriangleHit h;
-        if (!intersect_watertight(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], h, ends[i] != 0)) return;
-        hits |= 1u << i;
-        t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v, err_out[i] = h.err;
+    if (candidates) {
+      const VFloat det = e.u + e.v + e.w;
+      const VFloat az = sz * e.Akz, bz = sz * e.Bkz, cz = sz * e.Ckz;
+      const VFloat t_scaled = e.u * az + e.v * bz + e.w * cz;
+      const VFloat inv_det = splat(1.0f) / det;
+      const VFloat t = t_scaled * inv_det;
+      const VFloat err = watertight_t_error(
+          vabs(e.Akx) + vabs(e.sa), vabs(e.Bkx) + vabs(e.sb), vabs(e.Ckx) + vabs(e.sc), vabs(e.Aky) + vabs(e.ta),
+          vabs(e.Bky) + vabs(e.tb), vabs(e.Cky) + vabs(e.tc), e.ax, e.bx, e.cx, e.ay, e.by, e.cy, az, bz, cz, e.u,
+          e.v, e.w, t, inv_det, 0x1p-24f, vabs, vmax);
+      // Lanes within rounding of a segment end are decided as the scalar test decides them.
+      const VMask near_end = ~(vabs(t - tmin) > err) | (ends & ~(vabs(t - tmax) > err));
+      // Lanes whose tmax is a closest hit so far also take hits that may come before it.
+      const VMask inside_interval = (t >= tmin) & (ends ? t <= tmax : t - err <= tmax);
+      const unsigned near = candidates & lane_bits(near_end);
+      hits = candidates & ~near & lane_bits(inside_interval);
+      t_out = t;
+      err_out = err;
+      u_out = e.v * inv_det;
+      v_out = e.w * inv_det;
+      for_each_lane(near, [&](int i) {
+        if (watertight_detail::decide(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], ends[i] != 0, t_out[i],
+                                      err_out[i]))
+          hits |= 1u << i;
       });
-    };
-    if (!candidates) {
-      through_scalar(scalar);
-      return hits;
     }
-    const VFloat az = sz * Akz, bz = sz * Bkz, cz = sz * Ckz;
-    const VFloat t_scaled = u * az + v * bz + w * cz;
-    const VFloat inv_det = splat(1.0f) / det;
-    const VFloat t = t_scaled * inv_det;
-    // Lanes whose t is within its rounding error of a segment end take the scalar test, which
-    // refines t in double (the same bound, the same operations).
-    const VFloat err = watertight_t_error(vabs(Akx) + vabs(sa), vabs(Bkx) + vabs(sb), vabs(Ckx) + vabs(sc),
-                                          vabs(Aky) + vabs(ta), vabs(Bky) + vabs(tb), vabs(Cky) + vabs(tc), ax, bx, cx, ay,
-                                          by, cy, az, bz, cz, u, v, w, t, inv_det, 0x1p-24f, vabs, vmax);
-    const VMask near_end = ~(vabs(t - tmin) > err) | (ends & ~(vabs(t - tmax) > err));
-    scalar |= candidates & lane_bits(near_end);
-    // Lanes whose tmax is a closest hit so far also take hits that may come before it.
-    const VMask inside_interval = (t >= tmin) & (ends ? t <= tmax : t - err <= tmax);
-    hits = candidates & ~scalar & lane_bits(inside_interval);
-    t_out = t;
-    err_out = err;
-    u_out = v * inv_det;
-    v_out = w * inv_det;
-    through_scalar(scalar);
+    // Exactly zero edge functions: the scalar function (its double-precision edge recomputation).
+    for_each_lane(scalar, [&](int i) {
+      TriangleHit h;
+      if (!intersect_watertight(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], h, ends[i] != 0)) return;
+      hits |= 1u << i;
+      t_out[i] = h.t, u_out[i] = h.u, v_out[i] = h.v, err_out[i] = h.err;
+    });
     return hits;
   }
 };

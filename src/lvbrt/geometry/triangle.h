@@ -52,13 +52,12 @@ struct WatertightRay {
 /// Bound on the rounding error of the watertight test's t: |t - t_exact| <= the result, for the
 /// exact intersection of the stored ray and triangle (+inf when the determinant itself is
 /// uncertain). The method of Pharr, Jakob and Humphreys, "Physically Based Rendering" 3rd ed.,
-/// sec. 3.9.6 (forward error bounds of each step), with constants for this code's operations
-/// (docs/DECISIONS.md, "Exact segment ends and near ties"). `eps` is the unit roundoff of the
-/// arithmetic the test ran in (2^-24 float, 2^-53 double); templated so that the packet test
-/// evaluates the same operations per lane, with `abs` and `max` the type's own.
+/// sec. 3.9.6 (forward error bounds of each step); docs/render.md "Exact segment ends" derives
+/// it for this code's operations. `eps` is the unit roundoff of the arithmetic the test ran in
+/// (2^-24 float, 2^-53 double); templated so that the packet test evaluates the same operations
+/// per lane, with `abs` and `max` the type's own.
 /// p*: |A[kx]| + |sx A[kz]| per corner (the sheared x before rounding), q*: the same for y;
-/// x*, y*, z*: the sheared corners; u, v, w: edge functions; t: the computed t; inv_det: the
-/// computed 1 / (u + v + w).
+/// x*, y*, z*: the sheared corners; u, v, w: edge functions; t: the computed t.
 template <class T, class S, class Abs, class Max>
 inline T watertight_t_error(T pa, T pb, T pc, T qa, T qb, T qc, T xa, T xb, T xc, T ya, T yb, T yc, T za, T zb, T zc,
                             T u, T v, T w, T t, T inv_det, S eps, Abs abs, Max max) {
@@ -87,11 +86,16 @@ inline T watertight_t_error(T pa, T pb, T pc, T qa, T qb, T qc, T xa, T xb, T xc
 
 /// The watertight test's t recomputed in double, with its error bound: corners and origin
 /// converted exactly, the shear from the unrounded direction. err is +inf when even double
-/// cannot size the determinant.
+/// cannot size the determinant. Given the float test's finite bound for the same ray and
+/// triangle, err is taken as that times 2^-26 instead of being evaluated: the bound is the
+/// same expression with eps 2^-53 for 2^-24 (2^-29), over magnitudes that differ from the
+/// float ones only by the float margin's det >= 3/4 det_float and a spread around t larger by
+/// at most float_bound, which the margin keeps within another factor 2 (docs/DECISIONS.md).
 struct RefinedT {
   double t, err;
 };
-[[gnu::noinline]] inline RefinedT watertight_t_double(const WatertightRay& r, const TriangleVertices& tri) {
+[[gnu::noinline]] inline RefinedT watertight_t_double(const WatertightRay& r, const TriangleVertices& tri,
+                                                     float float_bound = std::numeric_limits<float>::infinity()) {
   const double A[3] = {double(tri.a.x) - r.org.x, double(tri.a.y) - r.org.y, double(tri.a.z) - r.org.z};
   const double B[3] = {double(tri.b.x) - r.org.x, double(tri.b.y) - r.org.y, double(tri.b.z) - r.org.z};
   const double C[3] = {double(tri.c.x) - r.org.x, double(tri.c.y) - r.org.y, double(tri.c.z) - r.org.z};
@@ -105,6 +109,7 @@ struct RefinedT {
   const double u = cx * by - cy * bx, v = ax * cy - ay * cx, w = bx * ay - by * ax;
   const double az = A[r.kz] / dz, bz = B[r.kz] / dz, cz = C[r.kz] / dz;
   const double t = (u * az + v * bz + w * cz) / (u + v + w);
+  if (float_bound < std::numeric_limits<float>::infinity()) return {t, double(float_bound) * 0x1p-26};
   const double err = watertight_t_error(
       std::abs(A[r.kx]) + std::abs(sa), std::abs(B[r.kx]) + std::abs(sb), std::abs(C[r.kx]) + std::abs(sc),
       std::abs(A[r.ky]) + std::abs(ta), std::abs(B[r.ky]) + std::abs(tb), std::abs(C[r.ky]) + std::abs(tc), ax, bx,
@@ -143,6 +148,31 @@ struct Sheared {
   }
 };
 
+/// Whether t (with error bound err) lies in [tmin, tmax], as exact arithmetic decides it: a t
+/// within err of tmin, or of tmax when it is the segment's end, is recomputed in double and
+/// the comparison made on that (rounding it to float first could land on the end itself);
+/// t and err are then replaced by the double's, rounded to float. With tmax_is_segment_end
+/// false, tmax is a closest hit so far and t - err <= tmax suffices. The refinement is out of
+/// line: it is rare.
+[[gnu::noinline]] inline bool decide_refined(const WatertightRay& r, const TriangleVertices& tri, float tmin,
+                                             float tmax, bool tmax_is_segment_end, float& t, float& err) {
+  const RefinedT refined = watertight_t_double(r, tri, err);
+  if (!(refined.err < double(err))) return t >= tmin && (tmax_is_segment_end ? t <= tmax : t - err <= tmax);
+  // The float t keeps the double's side of tmin and tmax, as they are floats. Rounding adds at
+  // most half an ulp (2^-24 relative); the double bound is rounded to float upwards by 2.
+  const bool inside =
+      refined.t >= tmin && (tmax_is_segment_end ? refined.t <= tmax : refined.t - refined.err <= tmax);
+  t = static_cast<float>(refined.t);
+  err = static_cast<float>(2 * refined.err) + std::abs(t) * 0x1p-24f;
+  return inside;
+}
+inline bool decide(const WatertightRay& r, const TriangleVertices& tri, float tmin, float tmax,
+                   bool tmax_is_segment_end, float& t, float& err) {
+  if (std::abs(t - tmin) > err && (!tmax_is_segment_end || std::abs(t - tmax) > err))
+    return t >= tmin && (tmax_is_segment_end ? t <= tmax : t - err <= tmax);
+  return decide_refined(r, tri, tmin, tmax, tmax_is_segment_end, t, err);
+}
+
 // t, its error bound and the decision on [tmin, tmax] for a ray inside the triangle (edge
 // functions u, v, w of one sign, det = u + v + w != 0). Out of line: it runs for the few
 // triangles a ray is inside of, and the edge tests before it stay a small loop body.
@@ -159,18 +189,7 @@ struct Sheared {
       std::abs(s.A[r.ky]) + std::abs(s.ta), std::abs(s.B[r.ky]) + std::abs(s.tb), std::abs(s.C[r.ky]) + std::abs(s.tc),
       s.ax, s.bx, s.cx, s.ay, s.by, s.cy, az, bz, cz, u, v, w, t, inv_det, 0x1p-24f, [](float x) { return std::abs(x); },
       [](float x, float y) { return std::max(x, y); });
-  bool inside = t >= tmin && (tmax_is_segment_end ? t <= tmax : t - err <= tmax);
-  if (!(std::abs(t - tmin) > err) || (tmax_is_segment_end && !(std::abs(t - tmax) > err))) {
-    const RefinedT refined = watertight_t_double(r, tri);
-    if (refined.err < double(err)) {
-      // Decided on the double t (rounding it to float first could land on the end itself);
-      // the float t then keeps the side, as tmin and tmax are floats. Rounding adds at most
-      // half an ulp (2^-24 relative); the double bound is rounded to float upwards by 2.
-      inside = refined.t >= tmin && (tmax_is_segment_end ? refined.t <= tmax : refined.t - refined.err <= tmax);
-      t = static_cast<float>(refined.t);
-      err = static_cast<float>(2 * refined.err) + std::abs(t) * 0x1p-24f;
-    }
-  }
+  const bool inside = decide(r, tri, tmin, tmax, tmax_is_segment_end, t, err);
   if (!inside) return false;
   hit.t = t;
   hit.err = err;
