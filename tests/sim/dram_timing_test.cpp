@@ -1,5 +1,8 @@
-// GDDR3 command timing against the earliest-legal-cycle formulas of tni-simulator.md §1.4
-// and §5.4. Every expectation is computed from the timing table, never pasted.
+// GDDR3 command timing against tni-simulator.md §1.4 and §5.4. Expected cycles are literal,
+// worked out by hand from the document's table (tRCD 12, tRAS 25, tRP 10, tRC 35, CL 10,
+// WL 7, BL 4 on a DDR bus) and its derived values (tRTW 7, tWTR 15, tWTP 20, tRCDWR 4,
+// tRTP = BL/2 = 2), never from the simulator's DerivedTiming. dram_protocol_test.cpp replays
+// the command logs through an independent checker.
 
 #include <gtest/gtest.h>
 
@@ -14,40 +17,59 @@ using testing::DramBench;
 using testing::one_channel;
 using Item = testing::DramDriver::Item;
 
-TEST(DramTiming, DerivedValuesFollowGpgpuSimFormulas) {
+TEST(DramTiming, DerivedValuesAreTheDocuments) {
   const DramConfig c;
-  const DramTiming& t = c.timing;
-  const DerivedTiming d = derive_timing(t, c.burst_length, c.data_command_ratio, c.bus_bytes_per_chip, c.chips_per_channel);
-  const std::uint32_t half_bl = c.burst_length / 2;
-  EXPECT_EQ(d.tRTW, t.CL + half_bl + 2 - t.WL);
-  EXPECT_EQ(d.tWTR, t.WL + half_bl + t.tCDLR);
-  EXPECT_EQ(d.tWTP, t.WL + half_bl + t.tWR);
-  EXPECT_EQ(d.tRCDWR, t.tRCD - (t.WL + 1));
-  EXPECT_EQ(d.atom_bytes, c.burst_length * c.bus_bytes_per_chip * c.chips_per_channel);
-  EXPECT_EQ(d.burst_cycles, c.burst_length / c.data_command_ratio);
-  // Peak: one atom per max(tCCD, burst) cycles; for this part 32 B / 2 = 16 B per cycle.
-  EXPECT_DOUBLE_EQ(c.peak_bytes_per_cycle(), static_cast<double>(d.atom_bytes) / std::max(t.tCCD, d.burst_cycles));
-  EXPECT_EQ(t.tRC, t.tRAS + t.tRP) << "the preset's tRC is tRAS + tRP";
+  const DerivedTiming d = derive_timing(c.timing, c.burst_length, c.data_command_ratio, c.bus_bytes_per_chip,
+                                        c.chips_per_channel);
+  // tni-simulator.md §1.4: "tRTW = CL + BL/2 + 2 - WL = 7; tWTR = WL + BL/2 + tCDLR = 15;
+  // tWTP = WL + BL/2 + tWR = 20; tRCDWR = tRCD - (WL + 1) = 4; atom = 32 B"; RTP = BL/2.
+  EXPECT_EQ(d.tRTW, 7u);
+  EXPECT_EQ(d.tWTR, 15u);
+  EXPECT_EQ(d.tWTP, 20u);
+  EXPECT_EQ(d.tRCDWR, 4u);
+  EXPECT_EQ(d.tRTP, 2u);
+  EXPECT_EQ(d.atom_bytes, 32u);
+  EXPECT_EQ(d.burst_cycles, 2u);
+  EXPECT_EQ(d.col_to_col, 2u);
+  EXPECT_DOUBLE_EQ(c.peak_bytes_per_cycle(), 16.0);  // "32 B per tCCD = 16 B per DRAM cycle"
+  EXPECT_EQ(c.timing.tRC, c.timing.tRAS + c.timing.tRP) << "the preset's tRC is tRAS + tRP";
+  // Another table: the formulas, not the preset's numbers (CL 12, WL 5, tCDLR 3, tWR 9,
+  // tRCD 4 < WL + 1, BL 8).
+  DramTiming t = c.timing;
+  t.CL = 12;
+  t.WL = 5;
+  t.tCDLR = 3;
+  t.tWR = 9;
+  t.tRCD = 4;
+  const DerivedTiming e = derive_timing(t, 8, 2, 4, 2);
+  EXPECT_EQ(e.tRTW, 13u);   // 12 + 4 + 2 - 5
+  EXPECT_EQ(e.tWTR, 12u);   // 5 + 4 + 3
+  EXPECT_EQ(e.tWTP, 18u);   // 5 + 4 + 9
+  EXPECT_EQ(e.tRCDWR, 0u);  // 4 - 6 clamps at 0
+  EXPECT_EQ(e.tRTP, 4u);
+  EXPECT_EQ(e.atom_bytes, 64u);
+  EXPECT_EQ(e.burst_cycles, 4u);
+  EXPECT_EQ(e.col_to_col, 4u);
 }
 
 TEST(DramTiming, ClosedBankReadIssuesTrcdAfterActivateAndCompletesClPlusBurstLater) {
   const DramConfig cfg = one_channel();
   const AddressMap map(1, cfg.channel_bit, cfg.map, cfg.timing.nbk);
-  for (std::uint32_t bytes : {32u, 64u, 128u}) {
+  const std::map<std::uint32_t, std::vector<Cycle>> reads{{32, {13}}, {64, {13, 15}}, {128, {13, 15, 17, 19}}};
+  for (const auto& [bytes, expected] : reads) {
     SCOPED_TRACE(bytes);
     DramBench b(cfg, {{0, addr_of(map, 3, 17), bytes, false}});
     b.run();
     const auto acts = b.commands(DramCommand::kActivate);
     const auto rds = b.commands(DramCommand::kRead);
-    const DerivedTiming& d = b.dram.derived();
-    const std::uint32_t atoms = bytes / d.atom_bytes;
+    // Enqueued at cycle 0, visible at the next edge, and the bank is closed and idle: ACT at
+    // 1, the first RD tRCD = 12 later, one every tCCD = 2, data CL + BL/2 = 12 after the last.
     ASSERT_EQ(acts.size(), 1u);
-    ASSERT_EQ(rds.size(), atoms);
-    // Enqueued at cycle 0, visible at the next edge, and the bank is closed and idle.
     EXPECT_EQ(acts[0].cycle, 1u);
-    EXPECT_EQ(rds[0].cycle, acts[0].cycle + cfg.timing.tRCD);
-    for (std::size_t i = 1; i < rds.size(); ++i) EXPECT_EQ(rds[i].cycle, rds[i - 1].cycle + d.col_to_col);
-    EXPECT_EQ(b.driver.done_.at(0), rds.back().cycle + cfg.timing.CL + d.burst_cycles);
+    std::vector<Cycle> got;
+    for (const auto& r : rds) got.push_back(r.cycle);
+    EXPECT_EQ(got, expected);
+    EXPECT_EQ(b.driver.done_.at(0), expected.back() + 12);
     EXPECT_EQ(b.driver.announced_at_.at(0), rds.back().cycle) << "announced at the last column command";
     EXPECT_EQ(b.engine.now(), b.dram.clock().ps(b.driver.done_.at(0))) << "the run lasts until the data lands";
     EXPECT_EQ(b.stats.value("dram.ch0.row_misses"), 1u);
@@ -66,11 +88,11 @@ TEST(DramTiming, RowHitNeedsNoActivate) {
   EXPECT_EQ(b.stats.value("dram.ch0.row_hits"), 2u);
   const auto rds = b.commands(DramCommand::kRead);
   ASSERT_EQ(rds.size(), 5u);
-  const DerivedTiming& d = b.dram.derived();
-  for (std::size_t i = 1; i < 4; ++i) EXPECT_EQ(rds[i].cycle, rds[i - 1].cycle + d.col_to_col) << "back-to-back row hits";
-  // The late row hit: visible at 61, bank open, so RD right away and data CL + burst later.
-  EXPECT_EQ(rds[4].cycle, 61u);
-  EXPECT_EQ(b.driver.done_.at(2), 61u + cfg.timing.CL + d.burst_cycles);
+  // Back-to-back row hits tCCD = 2 apart; the late row hit, visible at 61 with the bank open,
+  // reads at once and its data lands CL + BL/2 = 12 later.
+  const std::vector<Cycle> expected{13, 15, 17, 19, 61};
+  for (std::size_t i = 0; i < rds.size(); ++i) EXPECT_EQ(rds[i].cycle, expected[i]) << "RD " << i;
+  EXPECT_EQ(b.driver.done_.at(2), 73u);
 }
 
 TEST(DramTiming, RowConflictWaitsForTrasThenTrp) {
@@ -84,13 +106,13 @@ TEST(DramTiming, RowConflictWaitsForTrasThenTrp) {
   ASSERT_EQ(acts.size(), 2u);
   ASSERT_EQ(pres.size(), 1u);
   ASSERT_EQ(rds.size(), 4u);
-  const DerivedTiming& d = b.dram.derived();
-  // PRE at the first cycle both tRAS (from ACT) and tRTP (from the last RD of row 1) allow.
-  EXPECT_EQ(pres[0].cycle, std::max<Cycle>(acts[0].cycle + cfg.timing.tRAS, rds[1].cycle + d.tRTP));
-  // ACT of row 2 when tRP after PRE and tRC after the first ACT have both passed.
-  EXPECT_EQ(acts[1].cycle, std::max<Cycle>(pres[0].cycle + cfg.timing.tRP, acts[0].cycle + cfg.timing.tRC));
+  // PRE when tRAS = 25 after the ACT at 1 allows (tRTP = 2 after the RD at 15 allows 17); ACT
+  // of row 2 tRP = 10 later, which is also tRC = 35 after the first.
+  EXPECT_EQ(acts[0].cycle, 1u);
+  EXPECT_EQ(pres[0].cycle, 26u);
+  EXPECT_EQ(acts[1].cycle, 36u);
   EXPECT_EQ(acts[1].row, 2u);
-  EXPECT_EQ(rds[2].cycle, acts[1].cycle + cfg.timing.tRCD);
+  EXPECT_EQ(rds[2].cycle, 48u);
   EXPECT_EQ(b.stats.value("dram.ch0.row_conflicts"), 1u);
 }
 
@@ -188,14 +210,16 @@ TEST(DramTiming, WriteTurnaroundsFollowDerivedValues) {
   const auto wrs = b.commands(DramCommand::kWrite);
   const auto rds = b.commands(DramCommand::kRead);
   const auto pres = b.commands(DramCommand::kPrecharge);
-  const DerivedTiming& d = b.dram.derived();
   ASSERT_EQ(wrs.size(), 1u);
   ASSERT_EQ(rds.size(), 2u);
   ASSERT_EQ(pres.size(), 1u);
-  EXPECT_EQ(wrs[0].cycle, acts[0].cycle + d.tRCDWR);
-  EXPECT_EQ(rds[0].cycle, std::max<Cycle>(wrs[0].cycle + d.tWTR, acts[0].cycle + cfg.timing.tRCD));
-  EXPECT_EQ(pres[0].cycle, std::max({acts[0].cycle + cfg.timing.tRAS, wrs[0].cycle + d.tWTP, rds[0].cycle + d.tRTP}));
-  EXPECT_EQ(b.driver.done_.at(0), wrs[0].cycle + cfg.timing.WL + d.burst_cycles);
+  // WR tRCDWR = 4 after the ACT at 1; RD tWTR = 15 after the WR (tRCD allows 13); PRE when
+  // tRAS allows (26; tWTP = 20 after the WR gives 25, tRTP after the RD 22); write data lands
+  // WL + BL/2 = 9 after the WR.
+  EXPECT_EQ(wrs[0].cycle, 5u);
+  EXPECT_EQ(rds[0].cycle, 20u);
+  EXPECT_EQ(pres[0].cycle, 26u);
+  EXPECT_EQ(b.driver.done_.at(0), 14u);
   EXPECT_EQ(b.driver.announced_at_.at(0), wrs[0].cycle);
 }
 
