@@ -11,6 +11,7 @@
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/lvb/shaft.h"
 #include "lvbrt/scene/scene.h"
+#include "culled_pair_check.h"
 #include "support/test_scenes.h"
 
 namespace lvbrt {
@@ -155,80 +156,50 @@ TEST(Lvb, ReferenceAndHierarchicalAgreeOnRandomScenes) {
   EXPECT_LT(culled, total);
 }
 
-// Bit 0 means: from no point of the leaf's triangles is the light blocked by a triangle of
-// another leaf. Checked by brute force on points sampled on each culled leaf's triangles.
-void expect_conservative(const KdTree& tree, std::span<const Vec3d> lights, LvbBounds bounds, std::mt19937_64& rng,
-                         std::size_t* culled_out = nullptr) {
+// Bit 0 means: no triangle of another leaf blocks a shadow ray the renderer traces from the
+// leaf's triangles; checked with those rays in exact arithmetic (culled_pair_check.h).
+std::size_t expect_conservative(const KdTree& tree, std::span<const Vec3d> lights, LvbBounds bounds,
+                                std::mt19937_64& rng) {
   const LvbResult r = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
-  const auto& tris = tree.triangles();
-  std::uniform_real_distribution<double> u(0, 1);
-  std::size_t culled = 0;
-  for (std::uint32_t id = 0; id < tree.leaves().size(); ++id) {
-    const KdLeaf& leaf = tree.leaves()[id];
-    if (leaf.count == 0) continue;
-    const std::span<const std::uint32_t> own = tree.leaf_triangles(id);
-    for (std::size_t l = 0; l < lights.size(); ++l) {
-      if (r.table.bit(id, l)) continue;
-      ++culled;
-      for (std::uint32_t t : own) {
-        // Points of the triangle inside this leaf's cell: corners of the clipped polygon and
-        // random interior combinations of them.
-        std::array<Vec3d, 9> poly;
-        const std::size_t m = clip_triangle(tris[t], Aabbd{Vec3d(leaf.cell.lo), Vec3d(leaf.cell.hi)}, poly);
-        for (int s = 0; s < 6 && m > 0; ++s) {
-          Vec3d x = poly[s % m];
-          if (s >= 3) {
-            const double a = u(rng), b = u(rng) * (1 - a);
-            x = poly[0] * (1 - a - b) + poly[(s - 2) % m] * a + poly[(s - 1) % m] * b;
-          }
-          Ray ray;
-          ray.org = Vec3f(x);
-          ray.dir = Vec3f(lights[l] - x);
-          ray.tmin = 1e-4f;
-          ray.tmax = 1 - 1e-4f;
-          const WatertightRay w(ray);
-          for (std::uint32_t other = 0; other < tris.size(); ++other) {
-            if (std::find(own.begin(), own.end(), other) != own.end()) continue;  // intra-leaf: exact mode's job
-            TriangleHit h;
-            ASSERT_FALSE(intersect_watertight(w, tris[other], ray.tmin, ray.tmax, h))
-                << "leaf " << id << " light " << l << " culled but triangle " << other << " blocks";
-          }
-        }
-      }
-    }
-  }
-  if (culled_out) *culled_out += culled;
+  const testing::CulledPairCheck c = testing::check_culled_pairs(tree, lights, r.table, rng);
+  EXPECT_EQ(c.failures, 0u) << to_string(bounds) << "\n" << c.report();
+  EXPECT_GE(c.rays, c.culled_pairs) << "every culled pair is checked from some point";
+  return c.culled_pairs;
 }
 
 TEST(Lvb, CulledLeavesAreNeverShadowedByOtherLeaves) {
   std::mt19937_64 rng(7);
-  std::size_t culled = 0;
+  std::size_t culled[2] = {0, 0};
   for (int scene = 0; scene < 20 / kScale; ++scene) {
     const auto tris = random_scene(rng, 60 + rng() % 60, 0, 0.15f);
     const KdTree tree = KdTree::build(tris);
     const auto lights = random_lights(rng, tree.bounds(), 3);
-    for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) expect_conservative(tree, lights, b, rng, &culled);
+    culled[0] += expect_conservative(tree, lights, LvbBounds::kCell, rng);
+    culled[1] += expect_conservative(tree, lights, LvbBounds::kTight, rng);
   }
-  EXPECT_GT(culled, 20u);
+  std::printf("culled leaf-light pairs: cell %zu, tight %zu\n", culled[0], culled[1]);
+  EXPECT_GT(culled[0], 0u) << "cell bounds should cull something here, or their check checks nothing";
+  EXPECT_GT(culled[1], 20u);
 }
 
 TEST(Lvb, ConservativeAtLargeOffsetsAndForThinBoxes) {
   std::mt19937_64 rng(99);
   for (double offset : {1e4, 1e5, 1e6}) {
     SCOPED_TRACE(offset);
-    std::size_t culled = 0;
     auto tris = random_scene(rng, 80, offset, 0.2f);
     // Very thin boxes: triangles flattened onto axis planes.
     for (std::size_t i = 0; i < tris.size(); i += 3) tris[i].b.z = tris[i].c.z = tris[i].a.z;
     const KdTree tree = KdTree::build(tris);
     const auto lights = random_lights(rng, tree.bounds(), 3);
+    std::size_t culled[2] = {0, 0};
     for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
       const LvbResult ref = compute_lvb(tree, lights, {b, LvbMethod::kReference});
       const LvbResult hier = compute_lvb(tree, lights, {b, LvbMethod::kHierarchical});
       ASSERT_EQ(ref.table, hier.table);
-      expect_conservative(tree, lights, b, rng, &culled);
+      culled[b == LvbBounds::kTight] += expect_conservative(tree, lights, b, rng);
     }
-    EXPECT_GT(culled, 0u);
+    std::printf("offset %.0e: culled leaf-light pairs: cell %zu, tight %zu\n", offset, culled[0], culled[1]);
+    EXPECT_GT(culled[1], 0u);
   }
 }
 
@@ -265,7 +236,9 @@ TEST(Lvb, BoundsNames) {
 }
 
 // Reference and hierarchical on the shared and builtin scenes, with a coarse tree so the
-// O(n^2) reference stays quick.
+// O(n^2) reference stays quick. Tight bounds only: with cell bounds these scenes cull nothing
+// (docs/lvb.md, Findings), so both methods would agree on all ones and check nothing; the
+// random scenes above cover cell bounds. Returns the culled leaf-light pairs.
 std::uint64_t shared_scene_agreement(const std::string& spec) {
   Diagnostics diag;
   const Scene scene = snapshot(load_scene(spec, {}, diag), 0);
@@ -277,39 +250,35 @@ std::uint64_t shared_scene_agreement(const std::string& spec) {
 #endif
   const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
   const std::vector<Vec3d> lights = scene.light_positions();
-  std::uint64_t total = 0;
-  for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
-    const LvbResult ref = compute_lvb(tree, lights, {b, LvbMethod::kReference});
-    const LvbResult hier = compute_lvb(tree, lights, {b, LvbMethod::kHierarchical});
-    EXPECT_EQ(ref.table, hier.table) << spec << " " << to_string(b);
-    std::uint64_t culled = 0;
-    for (const auto& s : hier.per_light) culled += s.culled_leaves;
-    std::printf("%s %s: %zu leaves (%zu non-empty), culled leaf-lights %llu, reference %.2f s, hierarchical %.3f s\n",
-                spec.c_str(), to_string(b), tree.leaves().size(), hier.nonempty_leaves,
-                static_cast<unsigned long long>(culled), ref.seconds, hier.seconds);
-    total += culled;
+  const LvbResult ref = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kReference});
+  const LvbResult hier = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical});
+  EXPECT_EQ(ref.table, hier.table) << spec;
+  std::uint64_t culled = 0;
+  for (std::size_t l = 0; l < lights.size(); ++l) {
+    EXPECT_EQ(ref.per_light[l].culled_leaves, hier.per_light[l].culled_leaves) << spec << " light " << l;
+    culled += hier.per_light[l].culled_leaves;
   }
-  return total;
+  std::printf("%s tight: %zu leaves (%zu non-empty), culled leaf-lights %llu, reference %.2f s, hierarchical %.3f s\n",
+              spec.c_str(), tree.leaves().size(), hier.nonempty_leaves, static_cast<unsigned long long>(culled),
+              ref.seconds, hier.seconds);
+  return culled;
 }
 
+// Each scene culls some leaf-light pairs with this tree (kitchen 59, robots_paper 23,
+// bunny.aff 20, city 343 in Release), so the agreement compares bits that can differ.
 TEST(LvbSharedScenes, Kitchen) {
   LVBRT_REQUIRE_SCENE(path, "bart/kitchen/kitchen.aff");
-  shared_scene_agreement(path.string());
+  EXPECT_GT(shared_scene_agreement(path.string()), 0u);
 }
 TEST(LvbSharedScenes, RobotsPaper) {
   LVBRT_REQUIRE_SCENE(path, "bart/robots/robots_paper.aff");
-  // The street lamps see many leaves unobstructed (tight bounds, default tree: 5-32% of the
-  // shadow tests culled); this coarse tree still culls some.
   EXPECT_GT(shared_scene_agreement(path.string()), 0u);
 }
 TEST(LvbSharedScenes, BunnyAff) {
   LVBRT_REQUIRE_SCENE(path, "stanford-bunny/bunny.aff");
-  shared_scene_agreement(path.string());
+  EXPECT_GT(shared_scene_agreement(path.string()), 0u);
 }
-TEST(LvbSharedScenes, Builtins) {
-  shared_scene_agreement("builtin:city");
-  shared_scene_agreement("builtin:cornell");
-}
+TEST(LvbSharedScenes, BuiltinCity) { EXPECT_GT(shared_scene_agreement("builtin:city"), 0u); }
 
 }  // namespace
 }  // namespace lvbrt
