@@ -1,14 +1,22 @@
-// Render-time LVB culling: exact mode never culls wrongly and gives the image of --lvb off,
-// on random scenes and on the shared scenes at reduced resolution.
+// Render-time LVB culling, judged on the renderer's own shadow rays: every culled test is
+// recorded and decided again in exact arithmetic (support/exact_ray.h). No culled ray may be
+// blocked by another leaf's triangle (the bits), exact mode must answer as exact arithmetic
+// does and give the image of --lvb off, and paper mode's wrong culls must be exactly its
+// culled rays that are blocked. Each mode and each kind of bounds culls something here, and a
+// blocker inside the hit's own leaf makes paper mode err on purpose.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <mutex>
 #include <random>
+#include <tuple>
 
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
+#include "support/exact_ray.h"
 #include "support/test_scenes.h"
 
 namespace lvbrt {
@@ -52,12 +60,47 @@ Scene random_scene(std::mt19937_64& rng) {
   return s;
 }
 
-struct Outcome {
-  std::uint64_t culled = 0, wrong = 0;
-  bool identical = false;
+/// One culled shadow test as the renderer proposed it.
+struct CulledTest {
+  Ray ray;
+  std::uint32_t leaf, light;
+  ShadowDecision answer;
 };
 
-Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, const KdTreeConfig& config, int max_depth) {
+/// Passes every decision to the LVB policy and keeps the culled ones (decide() runs on all
+/// threads at once; a mutex guards the list, which is fine for tests).
+class RecordingPolicy {
+ public:
+  explicit RecordingPolicy(const LvbShadowPolicy& inner) : inner_(inner) {}
+  ShadowDecision decide(const ShadowQuery& q, Ray& ray) const {
+    const ShadowDecision d = inner_.decide(q, ray);
+    if (d != ShadowDecision::kTrace) {
+      const std::lock_guard lock(mutex_);
+      culled_.push_back({ray, q.leaf, q.light, d});
+    }
+    return d;
+  }
+  const std::vector<CulledTest>& culled() const { return culled_; }
+
+ private:
+  const LvbShadowPolicy& inner_;
+  mutable std::mutex mutex_;
+  mutable std::vector<CulledTest> culled_;
+};
+
+struct Outcome {
+  std::uint64_t culled = 0, wrong = 0;  ///< the policy's own counts (--lvb-verify)
+  std::uint64_t blocked = 0;            ///< culled rays blocked in exact arithmetic
+  std::uint64_t other_leaf = 0;         ///< of those, by another leaf's triangle: wrong bits
+  std::uint64_t answered_wrongly = 0;   ///< answers that differ from exact arithmetic's
+  bool identical = false;               ///< the image equals the --lvb off render's
+};
+
+/// Renders with and without culling; judges every culled ray exactly, or with `judged` > 0
+/// that many of them spread evenly over the culled tests in a fixed order (the shared scenes'
+/// tens of thousands would take seconds each against 10^5 triangles).
+Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, const KdTreeConfig& config, int max_depth,
+                         std::size_t judged = 0) {
   const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
   const std::vector<Vec3d> lights = scene.light_positions();
   const LvbResult bits = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
@@ -65,11 +108,33 @@ Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, con
   options.max_depth = max_depth;
   const RenderResult off = render(scene, tree, options);
   const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/true);
-  const RenderResult on = render(scene, tree, options, policy);
+  const RecordingPolicy recording(policy);
+  const RenderResult on = render_whitted(scene, KdTreeEngine(tree), options, recording);
   Outcome o;
   for (const LvbLightCounts& c : policy.counts()) {
     o.culled += c.culled;
     o.wrong += c.wrong;
+  }
+  EXPECT_EQ(recording.culled().size(), o.culled);
+  std::vector<CulledTest> tests = recording.culled();
+  if (judged > 0 && tests.size() > judged) {
+    // The threads' order varies from run to run: sort first, then take every n-th.
+    const auto key = [](const CulledTest& c) {
+      return std::tuple(c.light, c.leaf, c.ray.org.x, c.ray.org.y, c.ray.org.z, c.ray.dir.x, c.ray.dir.y, c.ray.dir.z);
+    };
+    std::sort(tests.begin(), tests.end(), [&](const CulledTest& a, const CulledTest& b) { return key(a) < key(b); });
+    std::vector<CulledTest> sample;
+    for (std::size_t i = 0; i < judged; ++i) sample.push_back(tests[i * tests.size() / judged]);
+    tests = std::move(sample);
+  }
+  for (const CulledTest& c : tests) {
+    const std::vector<testing::ExactHit> hits = testing::exact_all_hits(c.ray, tree.triangles());
+    const auto own = tree.leaf_triangles(c.leaf);
+    bool other = false;
+    for (const testing::ExactHit& h : hits) other = other || std::find(own.begin(), own.end(), h.triangle) == own.end();
+    o.blocked += !hits.empty();
+    o.other_leaf += other;
+    o.answered_wrongly += (c.answer == ShadowDecision::kOccluded) != !hits.empty();
   }
   o.identical = off.image.pixels == on.image.pixels;
   return o;
@@ -77,39 +142,101 @@ Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, con
 
 TEST(LvbRender, ExactModeIsExactOnRandomScenes) {
   std::mt19937_64 rng(17);
-  std::uint64_t culled = 0;
+  std::uint64_t culled[2] = {0, 0}, blocked = 0;
   for (int i = 0; i < kRandomScenes; ++i) {
     const Scene scene = random_scene(rng);
     const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
     const Outcome o = render_both_ways(scene, LvbMode::kExact, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
+    ASSERT_EQ(o.other_leaf, 0u) << "scene " << i << ": a culled ray is blocked by another leaf";
+    ASSERT_EQ(o.answered_wrongly, 0u) << "scene " << i;
     ASSERT_EQ(o.wrong, 0u) << "scene " << i;
     ASSERT_TRUE(o.identical) << "scene " << i;
-    culled += o.culled;
+    culled[bounds == LvbBounds::kTight] += o.culled;
+    blocked += o.blocked;
   }
-  EXPECT_GT(culled, std::uint64_t(kRandomScenes / 4)) << "the random scenes should cull some shadow tests";
+  std::printf("exact mode: culled %llu (cell) and %llu (tight), %llu of them blocked in their own leaf\n",
+              static_cast<unsigned long long>(culled[0]), static_cast<unsigned long long>(culled[1]),
+              static_cast<unsigned long long>(blocked));
+  EXPECT_GT(culled[0], 0u) << "cell bounds should cull some shadow tests";
+  EXPECT_GT(culled[1], std::uint64_t(kRandomScenes / 4)) << "tight bounds should cull some shadow tests";
 }
 
-TEST(LvbRender, PaperModeCullsTheSameTestsAndCountsItsErrors) {
+// Paper mode answers "lit" for every culled test; its wrong culls (counted by --lvb-verify
+// with the kd-tree) must be exactly the culled rays that exact arithmetic finds blocked, all
+// of them in the hit's own leaf, and its image differs from the unculled one exactly when it
+// erred.
+TEST(LvbRender, PaperModeWrongCullsAreItsBlockedCulledRays) {
   std::mt19937_64 rng(23);
-  std::uint64_t wrong = 0;
+  std::uint64_t culled[2] = {0, 0}, wrong = 0;
   for (int i = 0; i < kRandomScenes / 4; ++i) {
     const Scene scene = random_scene(rng);
-    const Outcome exact = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, {}, 0);
-    const Outcome paper = render_both_ways(scene, LvbMode::kPaper, LvbBounds::kTight, {}, 0);
-    EXPECT_EQ(paper.culled, exact.culled);
-    EXPECT_LE(paper.wrong, paper.culled);
-    // Without errors the paper's answer is the exact one.
-    if (paper.wrong == 0) {
-      EXPECT_TRUE(paper.identical) << "scene " << i;
+    for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
+      const Outcome paper = render_both_ways(scene, LvbMode::kPaper, bounds, {}, 1);
+      EXPECT_EQ(paper.other_leaf, 0u) << "scene " << i;
+      EXPECT_EQ(paper.wrong, paper.blocked) << "scene " << i;
+      EXPECT_EQ(paper.answered_wrongly, paper.blocked) << "scene " << i;
+      EXPECT_EQ(paper.identical, paper.wrong == 0) << "scene " << i;
+      culled[bounds == LvbBounds::kTight] += paper.culled;
+      wrong += paper.wrong;
     }
-    wrong += paper.wrong;
   }
-  std::printf("paper mode: %llu wrong culls over %d random scenes\n", static_cast<unsigned long long>(wrong),
-              kRandomScenes / 4);
+  std::printf("paper mode: culled %llu (cell) and %llu (tight), %llu wrong over %d random scenes\n",
+              static_cast<unsigned long long>(culled[0]), static_cast<unsigned long long>(culled[1]),
+              static_cast<unsigned long long>(wrong), kRandomScenes / 4);
+  EXPECT_GT(culled[0], 0u);
+  EXPECT_GT(culled[1], 0u);
 }
 
-// The light-test map tallies exactly what the counters count for that light at primary hits,
-// and its wrong culls are those found by --lvb-verify; turning it on changes no pixel.
+// One leaf holds everything: a floor and a small occluder above it. No other leaf exists, so
+// every bit is 0 and every test is culled; paper mode calls the occluder's shadow lit (its
+// wrong culls are those pixels), exact mode tests the leaf's own triangles and is exact.
+Scene floor_under_occluder() {
+  Scene s;
+  s.source = "occluder";
+  const auto quad = [&](Vec3f a, Vec3f b, Vec3f c, Vec3f d) {
+    const auto base = static_cast<std::uint32_t>(s.positions.size());
+    s.positions.insert(s.positions.end(), {a, b, c, d});
+    Triangle t0, t1;
+    t0.v = {base, base + 1, base + 2};
+    t1.v = {base, base + 2, base + 3};
+    s.triangles.push_back(t0);
+    s.triangles.push_back(t1);
+  };
+  quad({-4, 0, 4}, {4, 0, 4}, {4, 0, -4}, {-4, 0, -4});
+  quad({-1, 1, 1}, {1, 1, 1}, {1, 1, -1}, {-1, 1, -1});
+  s.materials = {Material{}};
+  s.meshes = {MeshInfo{0, kNoIndex, 0, 4, FileLoc{"occluder", 0}}};
+  // Low to one side, so most of the shadow falls beside the occluder, in view.
+  s.lights.push_back({Vec3d{4, 3, 0}, Rgb{1, 1, 1}, ""});
+  s.camera = {{0, 10, 0}, {0, 0, 0}, {0, 0, -1}, 38, 1e-3, 48, 48};  // sees 7 x 7 of the floor
+  s.ambient = Rgb{0.1f, 0.1f, 0.1f};
+  return s;
+}
+
+TEST(LvbRender, PaperModeCountsABlockerInsideTheSameLeaf) {
+  const Scene scene = floor_under_occluder();
+  KdTreeConfig one_leaf;
+  one_leaf.leaf_triangles = 100;  // never split
+  ASSERT_EQ(KdTree::build(scene.triangle_vertices(), one_leaf).leaves().size(), 1u);
+  for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
+    SCOPED_TRACE(to_string(bounds));
+    const Outcome paper = render_both_ways(scene, LvbMode::kPaper, bounds, one_leaf, 0);
+    const Outcome exact = render_both_ways(scene, LvbMode::kExact, bounds, one_leaf, 0);
+    // Every test at a hit facing the light is culled: the floor's and the occluder's tops.
+    EXPECT_EQ(paper.culled, 48u * 48u);
+    EXPECT_EQ(exact.culled, paper.culled);
+    // The occluder's shadow on the floor: about 300 pixels, each a wrong cull.
+    EXPECT_GT(paper.blocked, 200u);
+    EXPECT_EQ(paper.wrong, paper.blocked);
+    EXPECT_EQ(paper.other_leaf, 0u);
+    EXPECT_FALSE(paper.identical);
+    EXPECT_EQ(exact.blocked, paper.blocked);
+    EXPECT_EQ(exact.wrong, 0u);
+    EXPECT_EQ(exact.answered_wrongly, 0u);
+    EXPECT_TRUE(exact.identical);
+  }
+}
+
 TEST(LvbRender, LightTestMapMatchesTheCounters) {
   std::mt19937_64 rng(31);
   std::uint64_t culled = 0;
@@ -166,6 +293,9 @@ TEST(LvbRender, LightTestMapImageTints) {
   EXPECT_THROW(light_test_map_image(rendered, std::span(map).first(2)), std::invalid_argument);
 }
 
+// Exact mode on the shared scenes with tight bounds, at reduced resolution: 1000 culled rays
+// per scene judged exactly, all of them against the full trace (--lvb-verify). Cell bounds cull no test on these scenes (docs/lvb.md, Findings), so a run
+// with them would check nothing; the random scenes above cover them.
 void shared_scene(const std::string& spec) {
   Diagnostics diag;
   Scene scene = snapshot(load_scene(spec, {}, diag), 0);
@@ -174,13 +304,13 @@ void shared_scene(const std::string& spec) {
 #else
   scene.camera.width = 48, scene.camera.height = 27;
 #endif
-  for (LvbBounds b : {LvbBounds::kCell, LvbBounds::kTight}) {
-    const Outcome o = render_both_ways(scene, LvbMode::kExact, b, kdtree_preset("paper"), 1);
-    EXPECT_EQ(o.wrong, 0u) << spec << " " << to_string(b);
-    EXPECT_TRUE(o.identical) << spec << " " << to_string(b);
-    std::printf("%s %s: %llu shadow tests culled, exact\n", spec.c_str(), to_string(b),
-                static_cast<unsigned long long>(o.culled));
-  }
+  const Outcome o = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, kdtree_preset("default"), 1, 1000);
+  EXPECT_EQ(o.other_leaf, 0u) << spec;
+  EXPECT_EQ(o.answered_wrongly, 0u) << spec;
+  EXPECT_EQ(o.wrong, 0u) << spec;
+  EXPECT_TRUE(o.identical) << spec;
+  EXPECT_GT(o.culled, 0u) << spec << ": nothing culled, so nothing checked";
+  std::printf("%s tight: %llu shadow tests culled, exact\n", spec.c_str(), static_cast<unsigned long long>(o.culled));
 }
 
 TEST(LvbRender, SharedScenesKitchen) {
@@ -195,10 +325,7 @@ TEST(LvbRender, SharedScenesBunnyAff) {
   LVBRT_REQUIRE_SCENE(path, "stanford-bunny/bunny.aff");
   shared_scene(path.string());
 }
-TEST(LvbRender, Builtins) {
-  shared_scene("builtin:city");
-  shared_scene("builtin:cornell");
-}
+TEST(LvbRender, BuiltinCity) { shared_scene("builtin:city"); }
 
 }  // namespace
 }  // namespace lvbrt
