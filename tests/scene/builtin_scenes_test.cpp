@@ -237,13 +237,13 @@ TEST(BuiltinScenes, UnknownNameThrowsWithKnownNames) {
 
 TEST(BuiltinCity, SizeAndLights) {
   const SceneDescription& s = city();
-  EXPECT_GE(s.triangle_count(), 30000u);
-  EXPECT_LE(s.triangle_count(), 80000u);
+  EXPECT_EQ(s.triangle_count(), kCityTriangles);
   ASSERT_EQ(s.lights.size(), 6u);
   for (const auto& l : s.lights) EXPECT_GT(l.light.position.y, 0) << "below the ground";
   EXPECT_EQ(s.camera.width, 1920);
   EXPECT_EQ(s.camera.height, 1080);
-  EXPECT_GE(s.materials.size(), 4u);
+  EXPECT_EQ(s.materials.size(), 13u);
+  EXPECT_EQ(s.meshes.size(), 221u);
   bool glass = false;
   for (const Material& m : s.materials) glass = glass || (m.transmittance > 0 && m.ior > 1);
   EXPECT_TRUE(glass);

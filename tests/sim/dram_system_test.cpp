@@ -121,7 +121,7 @@ TEST(DramBandwidth, StreamingReachesNinetyPercentOfPeakRandomRowsFarLess) {
 // gave), and each is made at the request's last column command, its fixed offset earlier.
 void expect_announced_in_completion_order(const DramBench& b, const std::vector<Item>& items) {
   const DramConfig& cfg = b.dram.config();
-  const DerivedTiming& d = b.dram.derived();
+  const Cycle burst = cfg.burst_length / cfg.data_command_ratio;  // BL beats, two per cycle (DDR)
   for (const bool write : {false, true}) {
     SCOPED_TRACE(write ? "writes" : "reads");
     std::pair<Cycle, std::uint32_t> last{0, 0};
@@ -130,7 +130,7 @@ void expect_announced_in_completion_order(const DramBench& b, const std::vector<
       const std::pair<Cycle, std::uint32_t> at{b.driver.done_.at(id), b.dram.address_map().channel(items[id].addr)};
       EXPECT_LE(last, at) << id;
       last = at;
-      EXPECT_EQ(b.driver.announced_at_.at(id) + (write ? cfg.timing.WL : cfg.timing.CL) + d.burst_cycles + cfg.extra_latency,
+      EXPECT_EQ(b.driver.announced_at_.at(id) + (write ? cfg.timing.WL : cfg.timing.CL) + burst + cfg.extra_latency,
                 at.first)
           << id;
     }

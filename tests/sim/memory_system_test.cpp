@@ -86,13 +86,14 @@ TEST(MemorySystem, ColdMissLatencyIsTheSumOfItsParts) {
     system.engine().run([&] { return replay.done(); });
     const ClockDomain core = system.core_clock(), dram = system.dram_clock();
     const L2Config& l2 = cfg.units[0].l2;
-    const DerivedTiming& d = system.dram().derived();
     const Cycle at_l2 = 0 + cfg.hop_latency;
     const Cycle leaves_l2 = at_l2 + l2.geometry.hit_latency;
     const Cycle act = dram.cycle_after(core.ps(leaves_l2));
-    const std::uint32_t atoms = l2.geometry.line_bytes / d.atom_bytes;
-    const Cycle last_rd = act + cfg.dram.timing.tRCD + (atoms - 1) * d.col_to_col;
-    const Cycle data = last_rd + cfg.dram.timing.CL + d.burst_cycles;
+    // tni-simulator.md §1.4: 32 B per column command (BL 4 x 4 B x 2 chips), one every
+    // tCCD = 2 cycles, each burst 2 cycles long on the DDR bus (BL / 2).
+    const std::uint32_t atoms = l2.geometry.line_bytes / 32;
+    const Cycle last_rd = act + cfg.dram.timing.tRCD + (atoms - 1) * 2;
+    const Cycle data = last_rd + cfg.dram.timing.CL + 2;
     const Cycle back_at_l2 = core.cycle_after(dram.ps(data));
     const Cycle l1_fill = back_at_l2 + l2.geometry.hit_latency + cfg.hop_latency;
     EXPECT_EQ(replay.answer_cycles()[0], l1_fill + 1);
