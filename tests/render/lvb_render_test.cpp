@@ -140,51 +140,54 @@ Outcome render_both_ways(const Scene& scene, LvbMode mode, LvbBounds bounds, con
   return o;
 }
 
-TEST(LvbRender, ExactModeIsExactOnRandomScenes) {
-  std::mt19937_64 rng(17);
-  std::uint64_t culled[2] = {0, 0}, blocked = 0;
-  for (int i = 0; i < kRandomScenes; ++i) {
-    const Scene scene = random_scene(rng);
-    const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
-    const Outcome o = render_both_ways(scene, LvbMode::kExact, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
-    ASSERT_EQ(o.other_leaf, 0u) << "scene " << i << ": a culled ray is blocked by another leaf";
-    ASSERT_EQ(o.answered_wrongly, 0u) << "scene " << i;
-    ASSERT_EQ(o.wrong, 0u) << "scene " << i;
-    ASSERT_TRUE(o.identical) << "scene " << i;
-    culled[bounds == LvbBounds::kTight] += o.culled;
-    blocked += o.blocked;
+// The culling modes and what each promises: an exact mode answers every culled test as
+// exact arithmetic does (and so renders the unculled image); paper mode answers "lit", so its
+// wrong culls are its blocked culled rays. The per-triangle visibility classes (a later issue)
+// join this list as exact modes, and every test below then covers them.
+struct ModeUnderTest {
+  LvbMode mode;
+  bool exact;
+};
+constexpr ModeUnderTest kModes[] = {{LvbMode::kPaper, false}, {LvbMode::kExact, true}};
+
+void expect_promise_kept(const ModeUnderTest& m, const Outcome& o, const std::string& where) {
+  EXPECT_EQ(o.other_leaf, 0u) << where << ": a culled ray is blocked by another leaf's triangle";
+  if (m.exact) {
+    EXPECT_EQ(o.answered_wrongly, 0u) << where;
+    EXPECT_EQ(o.wrong, 0u) << where;
+    EXPECT_TRUE(o.identical) << where;
+  } else {
+    EXPECT_EQ(o.answered_wrongly, o.blocked) << where;
+    EXPECT_EQ(o.wrong, o.blocked) << where;
+    EXPECT_EQ(o.identical, o.wrong == 0) << where;
   }
-  std::printf("exact mode: culled %llu (cell) and %llu (tight), %llu of them blocked in their own leaf\n",
-              static_cast<unsigned long long>(culled[0]), static_cast<unsigned long long>(culled[1]),
-              static_cast<unsigned long long>(blocked));
-  EXPECT_GT(culled[0], 0u) << "cell bounds should cull some shadow tests";
-  EXPECT_GT(culled[1], std::uint64_t(kRandomScenes / 4)) << "tight bounds should cull some shadow tests";
 }
 
-// Paper mode answers "lit" for every culled test; its wrong culls (counted by --lvb-verify
-// with the kd-tree) must be exactly the culled rays that exact arithmetic finds blocked, all
-// of them in the hit's own leaf, and its image differs from the unculled one exactly when it
-// erred.
-TEST(LvbRender, PaperModeWrongCullsAreItsBlockedCulledRays) {
-  std::mt19937_64 rng(23);
-  std::uint64_t culled[2] = {0, 0}, wrong = 0;
-  for (int i = 0; i < kRandomScenes / 4; ++i) {
-    const Scene scene = random_scene(rng);
-    for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
-      const Outcome paper = render_both_ways(scene, LvbMode::kPaper, bounds, {}, 1);
-      EXPECT_EQ(paper.other_leaf, 0u) << "scene " << i;
-      EXPECT_EQ(paper.wrong, paper.blocked) << "scene " << i;
-      EXPECT_EQ(paper.answered_wrongly, paper.blocked) << "scene " << i;
-      EXPECT_EQ(paper.identical, paper.wrong == 0) << "scene " << i;
-      culled[bounds == LvbBounds::kTight] += paper.culled;
-      wrong += paper.wrong;
+// Random soups with both presets, both bounds and two bounces: every mode keeps its promise,
+// and culls something with each kind of bounds (or its checks would check nothing).
+TEST(LvbRender, EveryModeKeepsItsPromiseOnRandomScenes) {
+  for (const ModeUnderTest& m : kModes) {
+    SCOPED_TRACE(to_string(m.mode));
+    std::mt19937_64 rng(17);
+    std::uint64_t culled[2] = {0, 0}, blocked = 0, wrong = 0;
+    const int scenes = m.exact ? kRandomScenes : kRandomScenes / 2;
+    for (int i = 0; i < scenes; ++i) {
+      const Scene scene = random_scene(rng);
+      const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
+      const Outcome o = render_both_ways(scene, m.mode, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
+      expect_promise_kept(m, o, "scene " + std::to_string(i));
+      if (::testing::Test::HasFailure()) return;
+      culled[bounds == LvbBounds::kTight] += o.culled;
+      blocked += o.blocked;
+      wrong += o.wrong;
     }
+    std::printf("%s mode: culled %llu (cell) and %llu (tight) over %d scenes, %llu blocked in their own leaf, %llu wrong\n",
+                to_string(m.mode), static_cast<unsigned long long>(culled[0]),
+                static_cast<unsigned long long>(culled[1]), scenes, static_cast<unsigned long long>(blocked),
+                static_cast<unsigned long long>(wrong));
+    EXPECT_GT(culled[0], 0u) << "cell bounds should cull some shadow tests";
+    EXPECT_GT(culled[1], std::uint64_t(scenes / 4)) << "tight bounds should cull some shadow tests";
   }
-  std::printf("paper mode: culled %llu (cell) and %llu (tight), %llu wrong over %d random scenes\n",
-              static_cast<unsigned long long>(culled[0]), static_cast<unsigned long long>(culled[1]),
-              static_cast<unsigned long long>(wrong), kRandomScenes / 4);
-  EXPECT_GT(culled[0], 0u);
-  EXPECT_GT(culled[1], 0u);
 }
 
 // One leaf holds everything: a floor and a small occluder above it. No other leaf exists, so
@@ -213,30 +216,29 @@ Scene floor_under_occluder() {
   return s;
 }
 
-TEST(LvbRender, PaperModeCountsABlockerInsideTheSameLeaf) {
+TEST(LvbRender, ABlockerInsideTheSameLeafMakesOnlyPaperModeErr) {
   const Scene scene = floor_under_occluder();
   KdTreeConfig one_leaf;
   one_leaf.leaf_triangles = 100;  // never split
   ASSERT_EQ(KdTree::build(scene.triangle_vertices(), one_leaf).leaves().size(), 1u);
   for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
-    SCOPED_TRACE(to_string(bounds));
-    const Outcome paper = render_both_ways(scene, LvbMode::kPaper, bounds, one_leaf, 0);
-    const Outcome exact = render_both_ways(scene, LvbMode::kExact, bounds, one_leaf, 0);
-    // Every test at a hit facing the light is culled: the floor's and the occluder's tops.
-    EXPECT_EQ(paper.culled, 48u * 48u);
-    EXPECT_EQ(exact.culled, paper.culled);
-    // The occluder's shadow on the floor: about 300 pixels, each a wrong cull.
-    EXPECT_GT(paper.blocked, 200u);
-    EXPECT_EQ(paper.wrong, paper.blocked);
-    EXPECT_EQ(paper.other_leaf, 0u);
-    EXPECT_FALSE(paper.identical);
-    EXPECT_EQ(exact.blocked, paper.blocked);
-    EXPECT_EQ(exact.wrong, 0u);
-    EXPECT_EQ(exact.answered_wrongly, 0u);
-    EXPECT_TRUE(exact.identical);
+    for (const ModeUnderTest& m : kModes) {
+      const std::string where = std::string(to_string(m.mode)) + ", " + to_string(bounds);
+      const Outcome o = render_both_ways(scene, m.mode, bounds, one_leaf, 0);
+      expect_promise_kept(m, o, where);
+      // Every test at a hit facing the light is culled: the floor's and the occluder's top.
+      EXPECT_EQ(o.culled, 48u * 48u) << where;
+      // The occluder's shadow on the floor: about 300 pixels, each a wrong cull in paper mode.
+      EXPECT_GT(o.blocked, 200u) << where;
+      if (!m.exact) {
+        EXPECT_FALSE(o.identical) << where;
+      }
+    }
   }
 }
 
+// The light-test map tallies exactly what the counters count for that light at primary hits,
+// and its wrong culls are those found by --lvb-verify; turning it on changes no pixel.
 TEST(LvbRender, LightTestMapMatchesTheCounters) {
   std::mt19937_64 rng(31);
   std::uint64_t culled = 0;
