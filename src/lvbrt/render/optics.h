@@ -6,7 +6,6 @@
 #include <cmath>
 #include <optional>
 
-#include "lvbrt/geometry/ray.h"
 #include "lvbrt/geometry/vec.h"
 
 namespace lvbrt {
@@ -46,20 +45,5 @@ inline float ray_epsilon(const Vec3f& p, const Vec3f& a, const Vec3f& b, const V
 /// new ray leaves on. New rays then also start at tmin = epsilon, which skips surfaces that
 /// meet at p (concave edges), where the offset alone leaves the origin on the other plane.
 inline Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& n, float epsilon) { return p + n * epsilon; }
-
-/// The shadow ray from a hit's offset origin (offset_ray_origin, towards the light's side) to a
-/// point light: it starts at tmin = epsilon and ends 1e-5 of the distance short of the light,
-/// never at the light's own position. `fallback` (unit) is its direction when the origin is
-/// the light. One function for the renderer and the tests that check the LVB bits with its rays.
-inline Ray shadow_ray(const Vec3f& origin, float epsilon, const Vec3f& light, const Vec3f& fallback) {
-  Ray ray;
-  ray.org = origin;
-  const Vec3f d = light - origin;
-  const float len = length(d);
-  ray.dir = len > 0 ? d / len : fallback;
-  ray.tmin = epsilon;
-  ray.tmax = len * (1.0f - 1e-5f);
-  return ray;
-}
 
 }  // namespace lvbrt

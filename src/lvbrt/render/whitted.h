@@ -208,7 +208,13 @@ class WhittedTracer {
         if (r_dot_v > 0) c += m.specular * std::pow(r_dot_v, m.shininess);
       }
       c = r.weight * light.color * c;
-      Ray shadow = shadow_ray(shadow_org, sp.epsilon, lp, l);
+      Ray shadow;
+      shadow.org = shadow_org;
+      const Vec3f d = lp - shadow_org;
+      const float len = length(d);
+      shadow.dir = len > 0 ? d / len : l;
+      shadow.tmin = sp.epsilon;
+      shadow.tmax = len * (1.0f - 1e-5f);  // never the light's own position
       const ShadowQuery query{sp.position, ng, hit.triangle, hit.leaf, li, depth};
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
