@@ -1,10 +1,11 @@
 #pragma once
-// The LVB invariant checked with the renderer's own shadow rays and exact arithmetic: for every
+// The LVB invariant checked with the renderer's shadow rays and exact arithmetic: for every
 // (leaf, light) whose bit is 0, no triangle of another leaf meets a shadow ray the renderer
 // would trace from a point of the leaf's triangles. The rays are built as whitted.h builds
-// them (ray_epsilon, offset_ray_origin towards the light's side, shadow_ray: tmin = epsilon,
-// tmax 1e-5 short of the light) and judged by tests/support/exact_ray.h, with no slack at
-// either end of the segment: the scale at which the bits' margin matters.
+// them (ray_epsilon, offset_ray_origin towards the light's side, tmin = epsilon, tmax 1e-5 of
+// the distance short of the light) and judged by tests/support/exact_ray.h, with no slack at
+// either end of the segment: the scale at which the bits' margin matters. The render tests
+// (tests/render/lvb_render_test.cpp) check the same on the rays the renderer actually traced.
 
 #include <algorithm>
 #include <array>
@@ -23,16 +24,24 @@
 
 namespace lvbrt::testing {
 
-/// The shadow ray the renderer traces from `p` on triangle `tri` to `light`, or none when the
-/// light is behind the triangle's plane (the renderer counts that as facing away).
+/// The shadow ray the renderer traces from `p` on the flat triangle `tri` to `light` (the
+/// steps of whitted.h's light loop), or none when the light is behind the triangle's plane
+/// (the renderer counts that as facing away).
 inline std::optional<Ray> renderer_shadow_ray(const Vec3f& p, const TriangleVertices& tri, const Vec3d& light) {
   const Vec3f lp(light);
   Vec3f ng = normalize(cross(tri.b - tri.a, tri.c - tri.a));
   const Vec3f to_light = lp - p;
   if (dot(ng, to_light) < 0) ng = -ng;
-  if (!(dot(ng, to_light) > 0) || !(length(to_light) > 0)) return std::nullopt;
+  if (!(dot(ng, to_light) > 0)) return std::nullopt;
   const float eps = ray_epsilon(p, tri.a, tri.b, tri.c);
-  return shadow_ray(offset_ray_origin(p, ng, eps), eps, lp, to_light / length(to_light));
+  Ray ray;
+  ray.org = offset_ray_origin(p, ng, eps);
+  const Vec3f d = lp - ray.org;
+  const float len = length(d);
+  ray.dir = len > 0 ? d / len : to_light / length(to_light);
+  ray.tmin = eps;
+  ray.tmax = len * (1.0f - 1e-5f);
+  return ray;
 }
 
 struct CulledPairCheck {
