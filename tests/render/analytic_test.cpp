@@ -199,14 +199,20 @@ TEST(Analytic, MirrorReflectsTheBackground) {
 
 // A glass slab (two parallel faces, T = 0.5, ior 1.5) in front of the background passes
 // T^2 of it: two refractions per pixel, and the parallel faces cancel the bending.
-TEST(Analytic, GlassSlabTransmitsTSquared) {
-  QuadScene q;
+// A closed glass slab (T = 0.5, ior 1.5) between z = -1 and z = 0 over [-10, 10]^2, both
+// faces wound outwards.
+void add_glass_slab(QuadScene& q) {
   Material glass = matte(0);
   glass.transmittance = 0.5f;
   glass.ior = 1.5f;
   const std::uint32_t g = q.material(glass);
   q.vertical(0, -10, 10, -10, 10, g);
-  q.vertical(-1, -10, 10, -10, 10, g, true);  // a closed slab: both faces wound outwards
+  q.vertical(-1, -10, 10, -10, 10, g, true);
+}
+
+TEST(Analytic, GlassSlabTransmitsTSquared) {
+  QuadScene q;
+  add_glass_slab(q);
   q.scene.background = {0.4f, 0.8f, 1.0f};
   q.scene.camera = {{0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 20, 1e-3, 16, 16};
   const RenderResult r = q.render_with();
@@ -374,13 +380,7 @@ TEST(Analytic, MirrorShowsTheLitWallPerPixel) {
 // T^2 times the wall's Lambert term there.
 TEST(Analytic, RefractingSlabShiftsTheLitWallPerPixel) {
   QuadScene q;
-  Material glass = matte(0);
-  glass.transmittance = 0.5f;
-  glass.ior = 1.5f;
-  const std::uint32_t g = q.material(glass);
-  // Coordinates within 10, as for the mirror.
-  q.vertical(0, -10, 10, -10, 10, g);
-  q.vertical(-1, -10, 10, -10, 10, g, true);
+  add_glass_slab(q);  // coordinates within 10, as for the mirror
   Material wall = matte(0);
   wall.diffuse = {0.8f, 0.7f, 0.6f};
   q.vertical(-6, -10, 10, -10, 10, q.material(wall));
