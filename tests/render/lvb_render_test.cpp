@@ -170,16 +170,17 @@ TEST(LvbRender, EveryModeKeepsItsPromiseOnRandomScenes) {
     SCOPED_TRACE(to_string(m.mode));
     std::mt19937_64 rng(17);
     std::uint64_t culled[2] = {0, 0}, blocked = 0, wrong = 0;
-    const int scenes = m.exact ? kRandomScenes : kRandomScenes / 2;
+    const int scenes = kRandomScenes;
     for (int i = 0; i < scenes; ++i) {
       const Scene scene = random_scene(rng);
-      const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
-      const Outcome o = render_both_ways(scene, m.mode, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
-      expect_promise_kept(m, o, "scene " + std::to_string(i));
-      if (::testing::Test::HasFailure()) return;
-      culled[bounds == LvbBounds::kTight] += o.culled;
-      blocked += o.blocked;
-      wrong += o.wrong;
+      for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
+        const Outcome o = render_both_ways(scene, m.mode, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
+        expect_promise_kept(m, o, "scene " + std::to_string(i) + ", " + to_string(bounds));
+        if (::testing::Test::HasFailure()) return;
+        culled[bounds == LvbBounds::kTight] += o.culled;
+        blocked += o.blocked;
+        wrong += o.wrong;
+      }
     }
     std::printf("%s mode: culled %llu (cell) and %llu (tight) over %d scenes, %llu blocked in their own leaf, %llu wrong\n",
                 to_string(m.mode), static_cast<unsigned long long>(culled[0]),
@@ -296,7 +297,8 @@ TEST(LvbRender, LightTestMapImageTints) {
 }
 
 // Exact mode on the shared scenes with tight bounds, at reduced resolution: 1000 culled rays
-// per scene judged exactly, all of them against the full trace (--lvb-verify). Cell bounds cull no test on these scenes (docs/lvb.md, Findings), so a run
+// per scene (100 unoptimized) judged exactly, all of them against the full trace
+// (--lvb-verify). Cell bounds cull no test on these scenes (docs/lvb.md, Findings), so a run
 // with them would check nothing; the random scenes above cover them.
 void shared_scene(const std::string& spec) {
   Diagnostics diag;
@@ -306,7 +308,12 @@ void shared_scene(const std::string& spec) {
 #else
   scene.camera.width = 48, scene.camera.height = 27;
 #endif
-  const Outcome o = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, kdtree_preset("default"), 1, 1000);
+#ifdef NDEBUG
+  const std::size_t judged = 1000;
+#else
+  const std::size_t judged = 100;
+#endif
+  const Outcome o = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, kdtree_preset("default"), 1, judged);
   EXPECT_EQ(o.other_leaf, 0u) << spec;
   EXPECT_EQ(o.answered_wrongly, 0u) << spec;
   EXPECT_EQ(o.wrong, 0u) << spec;
