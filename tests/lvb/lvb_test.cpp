@@ -2,16 +2,14 @@
 
 #include <tbb/global_control.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <random>
 
-#include "lvbrt/accel/clip.h"
+#include "culled_pair_check.h"
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/lvb/shaft.h"
 #include "lvbrt/scene/scene.h"
-#include "culled_pair_check.h"
 #include "support/test_scenes.h"
 
 namespace lvbrt {
