@@ -243,6 +243,19 @@ TEST(AffCommands, PolygonsFanTriangulateAndZeroAreaTrianglesAreDropped) {
   EXPECT_EQ(diag.count("zero-area-triangle"), 1u);
 }
 
+// The zero-area rule looks at the corners rounded to float (docs/DECISIONS.md, AFF reading):
+// 0.2000000001 rounds to the float of 0.2, exactly twice that of 0.1, so triangle 0 1 2 is
+// collinear after rounding though not in decimal (nor in double); 0.2001 stays apart in float.
+TEST(AffCommands, ZeroAreaIsDecidedOnTheCornersRoundedToFloat) {
+  Diagnostics diag;
+  const SceneDescription d = parse(
+      "m\nvertices 4\n0 0 0\n0.1 0.1 0.1\n0.2000000001 0.2 0.2\n0.2001 0.2 0.2\ntriangles 2\n0 1 2\n0 1 3\n", &diag);
+  ASSERT_EQ(d.meshes.size(), 1u);
+  EXPECT_EQ(d.stats.zero_area_dropped, 1u);
+  ASSERT_EQ(d.meshes[0].triangles.size(), 1u);
+  EXPECT_EQ(d.meshes[0].triangles[0].v, (std::array<std::uint32_t, 3>{0, 1, 3}));
+}
+
 TEST(AffCommands, MeshWithNormalsAndTexcoordsInVNTOrder) {
   Diagnostics diag;
   const SceneDescription d = parse(
