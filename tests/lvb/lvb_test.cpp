@@ -91,7 +91,9 @@ TEST(Lvb, KnownBitsForAnOccluderAboveASurface) {
   KdTreeConfig config;
   config.max_leaf_triangles = 1;  // force the two triangles apart
   const KdTree tree = KdTree::build(tris, config);
-  const std::vector<Vec3d> lights = {{0, 0, 10}, {0, 0, -10}, {0, 0, 2}};
+  // The fourth light lies inside the upper triangle's box: no frustum (Table 1), bit 1 by the
+  // paper's rule even though no other leaf could block it there.
+  const std::vector<Vec3d> lights = {{0, 0, 10}, {0, 0, -10}, {0, 0, 2}, {0, 0, 5.05}};
   const std::uint32_t low = leaf_of_triangle(tree, 0), high = leaf_of_triangle(tree, 1);
   ASSERT_NE(low, kNoHit);
   ASSERT_NE(high, kNoHit);
@@ -102,6 +104,10 @@ TEST(Lvb, KnownBitsForAnOccluderAboveASurface) {
   EXPECT_TRUE(r.table.bit(high, 1));
   EXPECT_FALSE(r.table.bit(low, 2));   // a light between the two sees both
   EXPECT_FALSE(r.table.bit(high, 2));
+  EXPECT_TRUE(r.table.bit(high, 3));   // inside its box
+  EXPECT_TRUE(r.table.bit(low, 3));    // the upper box lies between
+  EXPECT_EQ(r.per_light[3].frustum_cases[0], 1u);
+  EXPECT_EQ(r.per_light[3].culled_leaves, 0u);
 }
 
 std::vector<TriangleVertices> random_scene(std::mt19937_64& rng, std::size_t n, double offset, float size) {
