@@ -1,11 +1,13 @@
 #pragma once
-// Ray directions of the Whitted model and the self-intersection-free ray origin offset.
-// Pure functions on float vectors: what the renderer uses and the unit tests check.
+// Ray directions of the Whitted model (the self-intersection-free origin offset is
+// geometry/ray_offset.h). Pure functions on float vectors: what the renderer uses and the unit
+// tests check.
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
 
+#include "lvbrt/geometry/ray_offset.h"
 #include "lvbrt/geometry/vec.h"
 
 namespace lvbrt {
@@ -26,24 +28,5 @@ inline std::optional<Vec3f> refract(const Vec3f& d, const Vec3f& n, float eta) {
 
 /// `n` flipped, if needed, to lie on the side of `toward` (dot(result, toward) >= 0).
 inline Vec3f face_toward(const Vec3f& n, const Vec3f& toward) { return dot(n, toward) < 0 ? -n : n; }
-
-/// Relative size of the self-intersection margin: 2^-16 (128 units in the last place) of the
-/// largest coordinate magnitude involved in a hit.
-inline constexpr float kRayEpsilon = 1.0f / 65536.0f;
-
-/// The self-intersection margin of a hit: kRayEpsilon times the largest absolute coordinate of
-/// the hit point and of the triangle's corners. The rounding error of a computed hit point (and
-/// of the ray-triangle test that a new ray runs against neighbouring triangles) is bounded by a
-/// few ulps of exactly these magnitudes, in every component: a per-component margin (as in
-/// Wächter & Binder, Ray Tracing Gems ch. 6) fails on a wall at x = 0 in a scene spanning 500.
-inline float ray_epsilon(const Vec3f& p, const Vec3f& a, const Vec3f& b, const Vec3f& c) {
-  const auto m = [](const Vec3f& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); };
-  return kRayEpsilon * std::max({m(p), m(a), m(b), m(c), 1e-30f});
-}
-
-/// `p` moved by `epsilon` along the unit geometric normal `n`, which must point to the side the
-/// new ray leaves on. New rays then also start at tmin = epsilon, which skips surfaces that
-/// meet at p (concave edges), where the offset alone leaves the origin on the other plane.
-inline Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& n, float epsilon) { return p + n * epsilon; }
 
 }  // namespace lvbrt

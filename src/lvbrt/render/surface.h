@@ -5,16 +5,13 @@
 
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/geometry/ray.h"
+#include "lvbrt/lvb/shadow_ray.h"
 #include "lvbrt/scene/scene.h"
 
 namespace lvbrt {
 
-struct SurfacePoint {
-  Vec3f position;          ///< interpolated from the triangle's corners (not org + t·dir)
-  Vec3f geometric_normal;  ///< unit, facing the incoming ray
-  Vec3f shading_normal;    ///< unit, interpolated when the triangle has normals, on the side of geometric_normal
-  float epsilon = 0;       ///< self-intersection margin (ray_epsilon, optics.h)
-  bool front_face = true;  ///< the ray hit the side the winding's normal (b-a)x(c-a) points to
+/// The hit's geometry (lvb/shadow_ray.h) and what shading adds: material and texture colour.
+struct SurfacePoint : HitGeometry {
   const Material* material = nullptr;
   Rgb texture{1, 1, 1};    ///< linear texture colour (white when untextured)
 };

@@ -185,36 +185,26 @@ class WhittedTracer {
     const Rgb diffuse = m.diffuse * sp.texture;
     const bool has_specular = max_component(m.specular) > 0;
     const Vec3f view = -r.ray.dir;
-    const Vec3f shadow_org = offset_ray_origin(sp.position, ng, sp.epsilon);
     for (std::uint32_t li = 0; li < scene_.lights.size(); ++li) {
       const PointLight& light = scene_.lights[li];
       LightStats& ls = stats.lights[li];
       const bool mapped = depth == 0 && !s.map.empty() && li == static_cast<std::uint32_t>(options_.light_map);
       ++ls.tests;
-      const Vec3f lp(light.position);
-      const Vec3f to_light = lp - sp.position;
-      const float dist = length(to_light);
-      const Vec3f l = dist > 0 ? to_light / dist : Vec3f{};
-      const float n_dot_l = dot(ns, l);
+      const HitToLight test = toward_light(sp, Vec3f(light.position));
       // Behind the surface (geometrically or for the shading normal): no light, no ray.
-      if (!(dist > 0) || dot(ng, to_light) <= 0 || n_dot_l <= 0) {
+      if (!test.faces_light) {
         ++ls.facing_away;
         if (mapped) ++s.map[r.pixel].facing_away;
         continue;
       }
-      Rgb c = diffuse * n_dot_l;
+      const Vec3f& l = test.to_light_unit;
+      Rgb c = diffuse * test.n_dot_l;
       if (has_specular) {
         const float r_dot_v = dot(reflect(-l, ns), view);
         if (r_dot_v > 0) c += m.specular * std::pow(r_dot_v, m.shininess);
       }
       c = r.weight * light.color * c;
-      Ray shadow;
-      shadow.org = shadow_org;
-      const Vec3f d = lp - shadow_org;
-      const float len = length(d);
-      shadow.dir = len > 0 ? d / len : l;
-      shadow.tmin = sp.epsilon;
-      shadow.tmax = len * (1.0f - 1e-5f);  // never the light's own position
+      Ray shadow = test.ray;
       const ShadowQuery query{sp.position, ng, hit.triangle, hit.leaf, li, depth};
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
