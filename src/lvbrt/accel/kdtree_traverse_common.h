@@ -117,28 +117,37 @@ struct ClosestHitState {
   }
 };
 
-// Tests one leaf's triangles for the closest hit (ClosestHitState::offer).
+// One triangle of leaf `leaf` (cell `cell`) for the closest hit (ClosestHitState::offer): a
+// leaf's step in the traversal, and the intersection unit's pass in the simulator.
+inline void closest_hit_triangle(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t tri,
+                                 std::uint32_t leaf, const Aabbf& cell, ClosestHitState& state) {
+  TriangleHit h;
+  if (intersect_watertight(wray, tree.triangles()[tri], ray.tmin, state.frontier(), h, !state.best.hit()))
+    state.offer(tree, ray, h, tri, leaf, cell);
+}
+
+// Tests one leaf's triangles for the closest hit.
 inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node,
                                 ClosestHitState& state) {
   const std::uint32_t leaf = tree.leaf_id(node);
   const Aabbf& cell = tree.leaves()[leaf].cell;
-  const TriangleVertices* triangles = tree.triangles().data();
-  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
-    TriangleHit h;
-    if (intersect_watertight(wray, triangles[tri], ray.tmin, state.frontier(), h, !state.best.hit()))
-      state.offer(tree, ray, h, tri, leaf, cell);
-  }
+  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node]))
+    closest_hit_triangle(tree, ray, wray, tri, leaf, cell, state);
   // No early exit here: leaf intervals overlap by the rounding allowance, so a later leaf may
   // still hold a hit a few ulps closer; the traversal skips every node whose interval starts
   // beyond the best hit.
 }
 
+// Whether the ray is blocked by triangle `tri` on [tmin, tmax] (an any-hit leaf's step).
+inline bool any_hit_triangle(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t tri) {
+  TriangleHit h;
+  return intersect_watertight(wray, tree.triangles()[tri], ray.tmin, ray.tmax, h);
+}
+
 // Whether any triangle of the leaf is hit on [tmin, tmax].
 inline bool any_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node) {
-  const TriangleVertices* triangles = tree.triangles().data();
-  TriangleHit h;
   for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node]))
-    if (intersect_watertight(wray, triangles[tri], ray.tmin, ray.tmax, h)) return true;
+    if (any_hit_triangle(tree, ray, wray, tri)) return true;
   return false;
 }
 
