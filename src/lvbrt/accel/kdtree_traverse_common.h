@@ -78,6 +78,7 @@ struct ClosestHitState {
   RayHit best;
   float err = 0;  // best.t's rounding-error bound (TriangleHit::err)
   bool confirmed = false;
+  ClosestHitState() = default;
   explicit ClosestHitState(const Ray& ray) { best.t = ray.tmax; }
 
   /// The farthest t at which a hit may still come before the best one: the far end of the

@@ -1,6 +1,5 @@
 #include "lvbrt/render/lvb_shadow_policy.h"
 
-#include "lvbrt/base/error.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/render/optics.h"
 
@@ -9,22 +8,6 @@ namespace lvbrt {
 // A shadow ray's origin lies epsilon off its hit point (whitted.h), epsilon <= kRayEpsilon x
 // the largest coordinate; the bits must cover that, with room for rounding.
 static_assert(2 * double(kRayEpsilon) <= kLvbRayStartSlack);
-
-LvbMode parse_lvb_mode(const std::string& name) {
-  if (name == "off") return LvbMode::kOff;
-  if (name == "paper") return LvbMode::kPaper;
-  if (name == "exact") return LvbMode::kExact;
-  throw InputError("unknown LVB mode '" + name + "' (expected off, paper or exact)");
-}
-
-const char* to_string(LvbMode mode) {
-  switch (mode) {
-    case LvbMode::kOff: return "off";
-    case LvbMode::kPaper: return "paper";
-    case LvbMode::kExact: return "exact";
-  }
-  return "?";
-}
 
 LvbShadowPolicy::LvbShadowPolicy(const KdTree& tree, const LvbTable& table, LvbMode mode, bool verify)
     : tree_(tree), table_(table), mode_(mode), verify_(verify),

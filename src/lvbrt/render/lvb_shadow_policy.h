@@ -8,16 +8,11 @@
 #include <vector>
 
 #include "lvbrt/accel/kdtree.h"
+#include "lvbrt/lvb/lvb_mode.h"
 #include "lvbrt/lvb/lvb_table.h"
 #include "lvbrt/render/shadow_policy.h"
 
 namespace lvbrt {
-
-/// off: trace every shadow ray; paper: bit 0 skips the ray and counts the light as visible;
-/// exact: bit 0 tests only the triangles of the hit's own leaf (no other leaf can block).
-enum class LvbMode { kOff, kPaper, kExact };
-LvbMode parse_lvb_mode(const std::string& name);  // InputError for unknown names
-const char* to_string(LvbMode mode);
 
 /// Per-light outcome of culled tests. With verification every culled ray is also traced in
 /// full, so `truly_blocked` is known: paper mode's wrong culls, and the oracle.

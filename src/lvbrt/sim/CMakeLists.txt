@@ -19,7 +19,14 @@ lvbrt_add_module(sim_cache
 lvbrt_add_module(sim_memsys
   SOURCES memsys/memory_config.cpp memsys/memory_system.cpp memsys/trace.cpp memsys/trace_replay.cpp
   DEPENDS sim_cache sim_dram
-  LIBS PRIVATE tomlplusplus::tomlplusplus)
+  LIBS PUBLIC tomlplusplus::tomlplusplus)
+
+# The units that drive the memory system: the T&I engine's dispatcher, TRV, LIST and IST
+# units, the scene's memory image and whole frames. The only part of sim that sees the ray
+# tracer: it runs the software traversal's own code (accel) and the LVB bits (lvb).
+lvbrt_add_module(sim_units
+  SOURCES units/tni_config.cpp units/scene_image.cpp units/tni_machine.cpp units/tni_frame.cpp
+  DEPENDS sim_memsys lvb accel scene)
 
 add_library(lvbrt_sim INTERFACE)
-target_link_libraries(lvbrt_sim INTERFACE lvbrt_sim_core lvbrt_sim_dram lvbrt_sim_cache lvbrt_sim_memsys)
+target_link_libraries(lvbrt_sim INTERFACE lvbrt_sim_core lvbrt_sim_dram lvbrt_sim_cache lvbrt_sim_memsys lvbrt_sim_units)

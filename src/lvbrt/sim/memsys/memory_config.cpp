@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <set>
 
-#include <toml++/toml.h>
-
 #include "lvbrt/base/error.h"
 #include "lvbrt/base/file_bytes.h"
 #include "lvbrt/sim/core/time.h"
 #include "lvbrt/sim/dram/dram_timing.h"
 #include "lvbrt/sim/dram/scheduler.h"
+#include "lvbrt/sim/memsys/toml_reader.h"
 
 namespace lvbrt::sim {
 
@@ -65,86 +64,9 @@ std::uint64_t MemoryConfig::quiet_stretch_ps() const {
 
 namespace {
 
-// Reads one TOML table strictly: every key must be read by name, and finish() rejects the
-// rest. Errors carry the dotted key and the source line when toml++ knows it.
-class Reader {
- public:
-  Reader(const toml::table& t, std::string path, const std::string& source) : t_(t), path_(std::move(path)), source_(source) {}
-
-  [[noreturn]] void fail(const toml::node* node, const std::string& key, const std::string& what) const {
-    const int line = node ? static_cast<int>(node->source().begin.line) : static_cast<int>(t_.source().begin.line);
-    throw InputError(FileLoc{source_, line}, dotted(key) + ": " + what);
-  }
-  std::string dotted(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-
-  template <class T>
-  void uint(const std::string& key, T& out, std::uint64_t lo, std::uint64_t hi) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    const auto* v = n->as_integer();
-    if (!v) fail(n, key, "expected an integer, got " + type_name(*n));
-    const std::int64_t x = v->get();
-    if (x < 0 || static_cast<std::uint64_t>(x) < lo || static_cast<std::uint64_t>(x) > hi)
-      fail(n, key, "must be between " + std::to_string(lo) + " and " + std::to_string(hi) + ", got " + std::to_string(x));
-    out = static_cast<T>(x);
-  }
-  void boolean(const std::string& key, bool& out) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    const auto* v = n->as_boolean();
-    if (!v) fail(n, key, "expected true or false, got " + type_name(*n));
-    out = v->get();
-  }
-  void string(const std::string& key, std::string& out) {
-    const toml::node* n = take(key);
-    if (!n) return;
-    const auto* v = n->as_string();
-    if (!v) fail(n, key, "expected a string, got " + type_name(*n));
-    out = v->get();
-  }
-  /// A sub-table (inline or not); nullopt when absent.
-  std::optional<Reader> table(const std::string& key) {
-    const toml::node* n = take(key);
-    if (!n) return std::nullopt;
-    const auto* t = n->as_table();
-    if (!t) fail(n, key, "expected a table, got " + type_name(*n));
-    return Reader(*t, dotted(key), source_);
-  }
-  const toml::node* node(const std::string& key) const { return t_.get(key); }
-
-  void finish() const {
-    for (const auto& [k, v] : t_) {
-      const std::string key(k.str());
-      if (!read_.count(key)) fail(&v, key, "unknown key");
-    }
-  }
-
- private:
-  const toml::node* take(const std::string& key) {
-    read_.insert(key);
-    return t_.get(key);
-  }
-  static std::string type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      default: return "a date/time";
-    }
-  }
-
-  const toml::table& t_;
-  std::string path_;
-  const std::string& source_;
-  std::set<std::string> read_;
-};
-
 constexpr std::uint64_t kBig = 1u << 30;
 
-void read_geometry(Reader& r, CacheGeometry& g, bool with_banks) {
+void read_geometry(TomlReader& r, CacheGeometry& g, bool with_banks) {
   std::uint32_t kb = g.size_bytes / 1024;
   r.uint("size_kb", kb, 1, 1u << 20);
   g.size_bytes = kb * 1024;
@@ -155,15 +77,16 @@ void read_geometry(Reader& r, CacheGeometry& g, bool with_banks) {
 }
 
 template <class Config>
-void check(Reader& r, const Config& c, const toml::node* where) {
+void check(TomlReader& r, const Config& c, const toml::node* where) {
   if (std::string why = c.validate(); !why.empty()) {
     const auto colon = why.find(':');
     r.fail(where, why.substr(0, colon), why.substr(colon + 2));
   }
 }
 
-void read_unit(Reader& r, UnitTypeMemory& u) {
+void read_unit(TomlReader& r, UnitTypeMemory& u, std::size_t type, const UnitKeys& unit_keys) {
   r.uint("count", u.count, 0, 4096);
+  if (unit_keys) unit_keys(type, r);
   if (auto l1 = r.table("l1")) {
     read_geometry(*l1, u.l1.geometry, false);
     l1->finish();
@@ -177,14 +100,14 @@ void read_unit(Reader& r, UnitTypeMemory& u) {
   r.finish();
 }
 
-void read_l2(Reader& r, UnitTypeMemory& u) {
+void read_l2(TomlReader& r, UnitTypeMemory& u) {
   read_geometry(r, u.l2.geometry, true);
   r.uint("mshrs", u.l2.mshrs, 1, 4096);
   r.uint("mshr_merge", u.l2.mshr_merge, 1, 4096);
   r.finish();
 }
 
-void read_dram(Reader& r, DramConfig& d) {
+void read_dram(TomlReader& r, DramConfig& d) {
   r.uint("channels", d.channels, 1, 64);
   r.uint("chips_per_channel", d.chips_per_channel, 1, 64);
   r.uint("bus_bytes_per_chip", d.bus_bytes_per_chip, 1, 64);
@@ -205,22 +128,15 @@ void read_dram(Reader& r, DramConfig& d) {
 
 }  // namespace
 
-MemoryConfig parse_memory_config(std::string_view text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(FileLoc{source, static_cast<int>(e.source().begin.line)}, std::string(e.description()));
-  }
-  MemoryConfig c;
-  Reader r(root, "", source);
+void read_memory_config(const toml::table& root, TomlReader& r, MemoryConfig& c, const UnitKeys& unit_keys) {
+  const std::string& source = r.source();
   if (auto clock = r.table("clock")) {
     clock->uint("core_mhz", c.core_mhz, 1, 100000);
     clock->uint("dram_mhz", c.dram_mhz, 1, 100000);
     clock->finish();
   }
-  for (UnitTypeMemory& u : c.units)
-    if (auto t = r.table(u.name)) read_unit(*t, u);
+  for (std::size_t type = 0; type < c.units.size(); ++type)
+    if (auto t = r.table(c.units[type].name)) read_unit(*t, c.units[type], type, unit_keys);
   if (auto l2 = r.table("l2")) {
     for (UnitTypeMemory& u : c.units)
       if (auto t = l2->table(u.name)) {
@@ -249,12 +165,23 @@ MemoryConfig parse_memory_config(std::string_view text, const std::string& sourc
     sim->uint("watchdog_cycles", c.watchdog_cycles, 1, std::uint64_t{1} << 40);
     sim->finish();
   }
-  r.finish();
+}
+
+void check_memory_config(const MemoryConfig& c, const std::string& source) {
   for (const UnitTypeMemory& u : c.units)
     if (u.l1.geometry.line_bytes != u.l2.geometry.line_bytes)
       throw InputError(FileLoc{source, 0}, u.name + ".l1.line: must equal l2." + u.name + ".line (" +
                                                std::to_string(u.l2.geometry.line_bytes) + ")");
   if (c.total_units() == 0) throw InputError(FileLoc{source, 0}, "count: at least one unit is needed");
+}
+
+MemoryConfig parse_memory_config(std::string_view text, const std::string& source) {
+  const toml::table root = parse_toml(text, source);
+  MemoryConfig c;
+  TomlReader r(root, "", source);
+  read_memory_config(root, r, c, {});
+  r.finish();
+  check_memory_config(c, source);
   return c;
 }
 

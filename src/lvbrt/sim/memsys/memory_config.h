@@ -7,10 +7,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include "lvbrt/sim/cache/cache_config.h"
 #include "lvbrt/sim/dram/dram_config.h"
@@ -58,6 +60,17 @@ struct MemoryConfig {
 /// Parses TOML text; every key is optional (absent keys keep their defaults), unknown keys
 /// and invalid values throw InputError naming the dotted key, with `source`:line.
 MemoryConfig parse_memory_config(std::string_view text, const std::string& source);
+class TomlReader;
+/// Reads extra keys of a unit type's table ([trv], [list], [ist]) for a larger configuration
+/// that shares this layout (sim/units); called with the type index, before the table's own
+/// keys are checked for unknown ones.
+using UnitKeys = std::function<void(std::size_t type, TomlReader& table)>;
+/// Reads the memory system's tables of `root` (through its reader `r`, which the caller
+/// finishes after reading its own tables) into `c`.
+void read_memory_config(const toml::table& root, TomlReader& r, MemoryConfig& c, const UnitKeys& unit_keys);
+/// The checks across tables (line sizes, at least one unit); InputError naming `source`.
+void check_memory_config(const MemoryConfig& c, const std::string& source);
+
 /// Reads and parses a file (InputError when unreadable).
 MemoryConfig load_memory_config(const std::filesystem::path& path);
 /// The full configuration, in the same key layout as the TOML file.

@@ -26,6 +26,7 @@ class MemorySystem {
 
   const MemoryConfig& config() const { return config_; }
   Engine& engine() { return engine_; }
+  const Engine& engine() const { return engine_; }
   StatsRegistry& stats() { return stats_; }
   const StatsRegistry& stats() const { return stats_; }
   ClockDomain core_clock() const { return core_; }
