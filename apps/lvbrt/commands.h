@@ -21,4 +21,7 @@ void register_bench_lvb(CLI::App& bench);
 /// `lvbrt sim-mem TRACE | --synthetic KIND`: the simulated memory system on a trace.
 void register_sim_mem(CLI::App& app);
 
+/// `lvbrt sim SCENE`: a frame on the simulated T&I engine.
+void register_sim(CLI::App& app);
+
 }  // namespace lvbrt::cli

@@ -16,5 +16,6 @@ int main(int argc, char** argv) {
   lvbrt::cli::register_lvb(app);
   lvbrt::cli::register_bench(app);
   lvbrt::cli::register_sim_mem(app);
+  lvbrt::cli::register_sim(app);
   return lvbrt::cli::run_main(app, argc, argv);
 }
