@@ -9,6 +9,7 @@
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
+#include "support/random_scene.h"
 #include "support/test_scenes.h"
 
 namespace lvbrt {
@@ -19,38 +20,6 @@ constexpr int kRandomScenes = 200;
 #else
 constexpr int kRandomScenes = 25;
 #endif
-
-// A random triangle soup with random lights (some inside its bounds), seen from outside.
-Scene random_scene(std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> u(-1, 1);
-  Scene s;
-  s.source = "random";
-  const int n = 30 + static_cast<int>(rng() % 200);
-  const float size = 0.1f + 0.3f * float(rng() % 4) / 4;
-  for (int i = 0; i < n; ++i) {
-    const Vec3f c{u(rng), u(rng), u(rng)};
-    Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      t.v[k] = static_cast<std::uint32_t>(s.positions.size());
-      s.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * size);
-    }
-    s.triangles.push_back(t);
-  }
-  Material m;
-  m.specular = Rgb{0.3f, 0.3f, 0.3f};  // some reflection rays, whose hits also use the bits
-  m.shininess = 20;
-  s.materials = {m};
-  s.meshes = {MeshInfo{0, kNoIndex, 0, static_cast<std::uint32_t>(n), FileLoc{"random", 0}}};
-  const int lights = 1 + static_cast<int>(rng() % 4);
-  for (int i = 0; i < lights; ++i) s.lights.push_back({Vec3d{u(rng) * 2.0, u(rng) * 2.0, u(rng) * 2.0}, Rgb{0.5f, 0.5f, 0.5f}, ""});
-  s.camera.from = {3, 2, 4};
-  s.camera.at = {0, 0, 0};
-  s.camera.width = 40;
-  s.camera.height = 30;
-  s.camera.fov_y_deg = 45;
-  s.ambient = Rgb{0.1f, 0.1f, 0.1f};
-  return s;
-}
 
 struct Outcome {
   std::uint64_t culled = 0, wrong = 0;
@@ -79,7 +48,7 @@ TEST(LvbRender, ExactModeIsExactOnRandomScenes) {
   std::mt19937_64 rng(17);
   std::uint64_t culled = 0;
   for (int i = 0; i < kRandomScenes; ++i) {
-    const Scene scene = random_scene(rng);
+    const Scene scene = testing::random_scene(rng);
     const LvbBounds bounds = i % 2 ? LvbBounds::kTight : LvbBounds::kCell;
     const Outcome o = render_both_ways(scene, LvbMode::kExact, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
     ASSERT_EQ(o.wrong, 0u) << "scene " << i;
@@ -93,7 +62,7 @@ TEST(LvbRender, PaperModeCullsTheSameTestsAndCountsItsErrors) {
   std::mt19937_64 rng(23);
   std::uint64_t wrong = 0;
   for (int i = 0; i < kRandomScenes / 4; ++i) {
-    const Scene scene = random_scene(rng);
+    const Scene scene = testing::random_scene(rng);
     const Outcome exact = render_both_ways(scene, LvbMode::kExact, LvbBounds::kTight, {}, 0);
     const Outcome paper = render_both_ways(scene, LvbMode::kPaper, LvbBounds::kTight, {}, 0);
     EXPECT_EQ(paper.culled, exact.culled);
@@ -114,7 +83,7 @@ TEST(LvbRender, LightTestMapMatchesTheCounters) {
   std::mt19937_64 rng(31);
   std::uint64_t culled = 0;
   for (int i = 0; i < kRandomScenes / 4; ++i) {
-    const Scene scene = random_scene(rng);
+    const Scene scene = testing::random_scene(rng);
     const KdTree tree = KdTree::build(scene.triangle_vertices());
     const LvbResult bits = compute_lvb(tree, scene.light_positions(), {LvbBounds::kTight, LvbMethod::kHierarchical});
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {

@@ -86,8 +86,11 @@ TniConfig parse_tni_config(std::string_view text, const std::string& source) {
   r.finish();
   check_memory_config(c.memory, source);
   const auto need = [&](std::size_t type, const char* what) {
-    if (c.memory.units[type].count == 0)
-      throw InputError(FileLoc{source, 0}, c.memory.units[type].name + ".count: at least one " + what + " is needed");
+    if (c.memory.units[type].count != 0) return;
+    const std::string key = c.memory.units[type].name + ".count";
+    const toml::node* where = root.at_path(key).node();
+    throw InputError(FileLoc{source, where ? static_cast<int>(where->source().begin.line) : 0},
+                     key + ": at least one " + what + " is needed");
   };
   need(0, "traversal unit");
   need(1, "list unit");

@@ -226,6 +226,7 @@ FrameResult simulate_frame(const Scene& scene, const KdTree& tree, const LvbTabl
   const auto header_words = static_cast<std::uint32_t>(headers ? (scene.lights.size() + 31) / 32 : 0);
   FrameFeed feed(scene, tree, lvb, config, options, out);
   Machine machine(config, tree, feed, headers, header_words);
+  machine.units.record_accesses(options.trace);
   const bool interleaved = config.frame.schedule == Schedule::kInterleaved;
   feed.begin_primary(interleaved);
   machine.run(feed);

@@ -16,6 +16,7 @@
 #include "lvbrt/lvb/lvb_table.h"
 #include "lvbrt/scene/scene.h"
 #include "lvbrt/sim/core/time.h"
+#include "lvbrt/sim/memsys/trace.h"
 #include "lvbrt/sim/units/tni_config.h"
 
 namespace lvbrt::sim {
@@ -27,6 +28,8 @@ struct FrameOptions {
   bool verify = false;
   /// Called now and then with rays finished and an estimate of all the frame's rays.
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  /// When set, every lookup of the units is appended to it (TniMachine::record_accesses).
+  std::vector<TraceEntry>* trace = nullptr;
 };
 
 /// One pass of the schedule: its name ("primary", "shadow", "shadow (separate run)"), its

@@ -327,6 +327,7 @@ bool TniMachine::access_line(std::size_t u, std::uint32_t r, Cycle now) {
     return false;
   }
   ++*counters_[un.type].issue_cycles;
+  if (record_) record_->push_back({now, static_cast<std::uint32_t>(u), s.line[s.lines_done] << un.line_shift});
   if (res == AccessResult::kHit) line_arrived(u, r, now);
   return true;  // a miss parks the ray in the RAB row of its line
 }

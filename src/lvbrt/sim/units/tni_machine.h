@@ -27,6 +27,7 @@
 #include "lvbrt/sim/core/due_calendar.h"
 #include "lvbrt/sim/core/stats.h"
 #include "lvbrt/sim/memsys/memory_system.h"
+#include "lvbrt/sim/memsys/trace.h"
 #include "lvbrt/sim/units/scene_image.h"
 #include "lvbrt/sim/units/tni_config.h"
 
@@ -78,6 +79,10 @@ class TniMachine final : public Component {
 
   /// The feed has rays again (between runs); the dispatcher looks in the next cycle.
   void feed_changed(Cycle now);
+  /// Appends every lookup the units make (its cycle, unit and address; a lookup refused by a
+  /// full RAB is not one, its retry is) to `out` while set: the units' memory trace, which
+  /// `lvbrt sim-mem` can replay. nullptr stops recording.
+  void record_accesses(std::vector<TraceEntry>* out) { record_ = out; }
   /// Rays dispatched and not yet taken by the shader.
   std::uint64_t in_flight() const { return in_flight_; }
   /// Nothing in flight and nothing to dispatch at the last look.
@@ -149,7 +154,8 @@ class TniMachine final : public Component {
   DueCalendar due_;
   Cycle next_ = kNever;
   std::size_t shader_slot_ = 0;
-  std::size_t visiting_ = kNoUnit;  // the unit whose visit is running (rescheduled after it)
+  std::size_t visiting_ = kNoUnit;
+  std::vector<TraceEntry>* record_ = nullptr;  // the unit whose visit is running (rescheduled after it)
   TypeCounters counters_[3];
   std::uint64_t &rays_dispatched_, &rays_missed_box_, &rays_finished_;
 };

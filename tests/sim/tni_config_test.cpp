@@ -1,0 +1,136 @@
+// The simulator's configuration (configs/tni_default.toml) and `lvbrt sim` end to end.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "lvbrt/base/error.h"
+#include "lvbrt/sim/units/tni_config.h"
+#include "support/cli_runner.h"
+
+namespace lvbrt::sim {
+namespace {
+
+std::filesystem::path config_file(const char* name) {
+  return std::filesystem::path(LVBRT_SOURCE_DIR) / "configs" / name;
+}
+
+TEST(TniConfig, DefaultsAreThePapersLatenciesAndTable2) {
+  const TniConfig c;
+  EXPECT_EQ(c.trv.latency, 8u);
+  EXPECT_EQ(c.list.latency, 2u);
+  EXPECT_EQ(c.ist.latency, 36u);
+  EXPECT_EQ(c.memory.core_mhz, 1000u);
+  EXPECT_EQ(c.memory.units[0].count, 24u);
+  EXPECT_EQ(c.memory.units[1].count, 12u);
+  EXPECT_EQ(c.memory.units[2].count, 12u);
+  EXPECT_EQ(c.trv.short_stack, 4u);
+  EXPECT_EQ(c.frame.width, 1920u);
+  EXPECT_EQ(c.frame.height, 1080u);
+  EXPECT_EQ(c.frame.schedule, Schedule::kTwoPass);
+  EXPECT_FALSE(c.frame.skip_backfacing_lights);
+  EXPECT_EQ(c.ist.triangle_bytes, 48u);
+}
+
+TEST(TniConfig, TheDefaultFileEqualsTheBuiltInDefaults) {
+  EXPECT_EQ(to_json(load_tni_config(config_file("tni_default.toml"))), to_json(TniConfig{}));
+}
+
+TEST(TniConfig, PartialFilesOverrideOnlyWhatTheyName) {
+  const TniConfig c = parse_tni_config(
+      "[trv]\nlatency = 5\nrestart = \"root\"\ncount = 4\n[ist]\ntriangle_bytes = 64\n[frame]\nschedule = "
+      "\"interleaved\"\nwidth = 64\n[lvb]\nstorage = \"list_header\"\n[l2.ist]\nhit_latency = 3\n",
+      "t.toml");
+  EXPECT_EQ(c.trv.latency, 5u);
+  EXPECT_EQ(c.trv.restart, StackRestart::kRoot);
+  EXPECT_EQ(c.memory.units[0].count, 4u);
+  EXPECT_EQ(c.ist.triangle_bytes, 64u);
+  EXPECT_EQ(c.frame.schedule, Schedule::kInterleaved);
+  EXPECT_EQ(c.frame.width, 64u);
+  EXPECT_EQ(c.frame.height, 1080u);
+  EXPECT_EQ(c.lvb.storage, LvbStorage::kListHeader);
+  EXPECT_EQ(c.memory.units[2].l2.geometry.hit_latency, 3u);
+  EXPECT_EQ(c.list.latency, 2u);
+}
+
+TEST(TniConfig, BadKeysAndValuesNameFileLineAndKey) {
+  struct Case {
+    const char* text;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"[trv]\nlatncy = 3\n", "t.toml:2: trv.latncy: unknown key"},
+      {"[trv]\nlatency = 0\n", "t.toml:2: trv.latency: must be between 1 and 10000, got 0"},
+      {"[trv]\nrestart = \"sideways\"\n", "t.toml:2: trv.restart: expected one of \"pushdown\", \"root\", \"full_stack\", got \"sideways\""},
+      {"[ist]\ntriangle_bytes = 50\n", "t.toml:2: ist.triangle_bytes: must be 48 or 64, got 50"},
+      {"[list]\nleaf_mode = \"burst\"\n", "t.toml:2: list.leaf_mode: only \"sequential\" is modelled, got \"burst\""},
+      {"[frame]\nschedule = 2\n", "t.toml:2: frame.schedule: expected a string, got an integer"},
+      {"[frame]\nwidth = 0\n", "t.toml:2: frame.width: must be between 1 and 32768, got 0"},
+      {"[shadr]\nlatency = 1\n", "t.toml:1: shadr: unknown key"},
+      {"[dram]\nchannels = 0\n", "t.toml:2: dram.channels: must be between 1 and 64, got 0"},
+      {"[ist]\ncount = 0\n", "t.toml:2: ist.count: at least one intersection unit is needed"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.text);
+    try {
+      parse_tni_config(c.text, "t.toml");
+      FAIL() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), c.message);
+    }
+  }
+}
+
+using lvbrt::testing::CliRun;
+
+TEST(SimCli, FrameJsonTextAndVerify) {
+  LVBRT_REQUIRE_CLI();
+  const std::string json = ::testing::TempDir() + "sim_" + std::to_string(::getpid()) + ".json";
+  const CliRun r = lvbrt::testing::run_lvbrt("sim builtin:city --width 32 --height 18 --lvb exact --lvb-bounds tight --verify --json " + json);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << "no progress bar without a terminal: " << r.err;
+  EXPECT_NE(r.out.find("pass         primary"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 primary and 0 shadow answers differ"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(lvbrt::testing::read_text(json));
+  EXPECT_EQ(j["result"]["rays"]["primary"], 32 * 18);
+  EXPECT_EQ(j["result"]["verify"]["primary_mismatches"], 0);
+  EXPECT_EQ(j["result"]["verify"]["shadow_mismatches"], 0);
+  EXPECT_EQ(j["config"]["frame"]["width"], 32);
+  EXPECT_EQ(j["lvb"]["mode"], "exact");
+  EXPECT_GT(j["result"]["cycles"]["shadow"].get<std::uint64_t>(), 0u);
+  EXPECT_EQ(j["result"]["cycles"]["all"].get<std::uint64_t>(),
+            j["result"]["passes"][0]["cycles"].get<std::uint64_t>() + j["result"]["passes"][1]["cycles"].get<std::uint64_t>());
+  const CliRun quiet = lvbrt::testing::run_lvbrt("sim builtin:city --width 8 --height 4 -q");
+  EXPECT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_TRUE(quiet.out.empty());
+  std::remove(json.c_str());
+}
+
+TEST(SimCli, BadInputExitsTwoWithOneLine) {
+  LVBRT_REQUIRE_CLI();
+  const std::string bad = ::testing::TempDir() + "bad_" + std::to_string(::getpid()) + ".toml";
+  std::ofstream(bad) << "[trv]\nshort_stack = 65\n";
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"sim builtin:city --config " + bad, "short_stack: must be between 1 and 64, got 65"},
+      {"sim builtin:city --config /nonexistent.toml", "/nonexistent.toml"},
+      {"sim builtin:city --lvb maybe", "--lvb"},
+      {"sim builtin:city --schedule sometimes", "--schedule"},
+      {"sim nosuch.aff", "nosuch.aff"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    const CliRun r = lvbrt::testing::run_lvbrt(c.args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  std::remove(bad.c_str());
+}
+
+}  // namespace
+}  // namespace lvbrt::sim
