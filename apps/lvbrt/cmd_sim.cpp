@@ -78,8 +78,8 @@ void print_text(const sim::TniConfig& cfg, const std::string& scene, LvbMode mod
                    reads > 0 ? 100.0 * static_cast<double>(row_hits) / static_cast<double>(reads) : 0.0,
                    num(d, "latency_mean_cycles"));
   if (r.verified)
-    std::cout << fmt("verify       %llu rays: %llu primary and %llu shadow answers differ from the software kd-tree\n",
-                     (unsigned long long)r.verified, (unsigned long long)r.primary_mismatches,
+    std::cout << fmt("verify       %llu rays: %llu closest-hit and %llu shadow answers differ from the software kd-tree\n",
+                     (unsigned long long)r.verified, (unsigned long long)r.closest_mismatches,
                      (unsigned long long)r.shadow_mismatches);
   std::cout << fmt("host         %.2f s: %.2f M simulated cycles/s, %.2f M rays/s\n", r.host_seconds,
                    cycles / r.host_seconds / 1e6, static_cast<double>(rays) / r.host_seconds / 1e6);
@@ -137,8 +137,8 @@ void run(const SimArgs& a) {
     if (!json_out.flush()) throw InputError(FileLoc{a.json, 0}, "writing the JSON file failed");
   }
   if (!a.quiet) print_text(cfg, scene.source, mode, result);
-  if (a.verify && (result.primary_mismatches || result.shadow_mismatches))
-    throw std::runtime_error("verify: " + std::to_string(result.primary_mismatches + result.shadow_mismatches) +
+  if (a.verify && (result.closest_mismatches || result.shadow_mismatches))
+    throw std::runtime_error("verify: " + std::to_string(result.closest_mismatches + result.shadow_mismatches) +
                              " answers differ from the software kd-tree (a bug)");
 }
 

@@ -32,7 +32,7 @@ lvbrt_add_module(accel
 
 # lvb: light visibility bits over the kd-tree (uses accel and scene).
 lvbrt_add_module(lvb
-  SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp lvb/lvb_file.cpp lvb/lvb_mode.cpp lvb/shadow_ray.cpp
+  SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp lvb/lvb_file.cpp lvb/lvb_mode.cpp lvb/hit_rays.cpp
   DEPENDS accel scene)
 
 # render: rays, shading, images, LVB culling (uses lvb, accel and scene; never sim).

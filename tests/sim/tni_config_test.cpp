@@ -92,10 +92,10 @@ TEST(SimCli, FrameJsonTextAndVerify) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << "no progress bar without a terminal: " << r.err;
   EXPECT_NE(r.out.find("pass         primary"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("0 primary and 0 shadow answers differ"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 closest-hit and 0 shadow answers differ"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(lvbrt::testing::read_text(json));
   EXPECT_EQ(j["result"]["rays"]["primary"], 32 * 18);
-  EXPECT_EQ(j["result"]["verify"]["primary_mismatches"], 0);
+  EXPECT_EQ(j["result"]["verify"]["closest_mismatches"], 0);
   EXPECT_EQ(j["result"]["verify"]["shadow_mismatches"], 0);
   EXPECT_EQ(j["config"]["frame"]["width"], 32);
   EXPECT_EQ(j["lvb"]["mode"], "exact");

@@ -65,9 +65,9 @@ FrameResult run(const Prepared& p, const TniConfig& c, LvbMode mode, bool verify
 }
 
 void expect_verified(const FrameResult& r, const std::string& what) {
-  EXPECT_EQ(r.primary_mismatches, 0u) << what;
+  EXPECT_EQ(r.closest_mismatches, 0u) << what;
   EXPECT_EQ(r.shadow_mismatches, 0u) << what;
-  EXPECT_EQ(r.verified, r.primary_rays + r.shadow_rays + r.leaf_only_rays) << what;
+  EXPECT_EQ(r.verified, r.primary_rays + r.secondary_rays + r.shadow_rays + r.leaf_only_rays) << what;
 }
 
 // --- One ray at a time on a tiny known tree ------------------------------------------------
@@ -261,6 +261,36 @@ TEST(TniFrame, RandomScenesVerifyInEveryLvbModeAndStackKind) {
   EXPECT_GT(restarts, 0u);
 }
 
+// Reflection and refraction generations (max_depth > 0): the renderer's rays exactly (its own
+// spawning rules, lvb/hit_rays.h), every answer verified, in both schedules.
+TEST(TniFrame, SecondaryGenerationsAreTheRenderersRays) {
+  for (const char* spec : {"builtin:city", "builtin:cornell"}) {
+    Prepared p = prepare(spec);
+    p.scene.camera.width = 32, p.scene.camera.height = 18;
+    RenderOptions ro;
+    ro.max_depth = 3;
+    const RenderResult render = lvbrt::render(p.scene, p.tree, ro);
+    for (Schedule schedule : {Schedule::kTwoPass, Schedule::kInterleaved}) {
+      TniConfig cfg = frame_config(32, 18);
+      cfg.frame.max_depth = 3;
+      cfg.frame.schedule = schedule;
+      cfg.frame.skip_backfacing_lights = true;  // the renderer's shadow rays, too
+      const FrameResult r = run(p, cfg, LvbMode::kOff);
+      SCOPED_TRACE(std::string(spec) + " " + to_string(schedule));
+      expect_verified(r, "secondary");
+      EXPECT_EQ(r.secondary_rays, render.stats.reflection_rays + render.stats.refraction_rays);
+      EXPECT_EQ(r.secondary_hits, render.stats.reflection_hits + render.stats.refraction_hits);
+      std::uint64_t traced = 0;
+      for (const LightStats& l : render.stats.lights) traced += l.traced;
+      EXPECT_EQ(r.shadow_rays, traced);
+      if (schedule == Schedule::kTwoPass) {
+        EXPECT_GE(r.passes.size(), 3u);  // primary, generations, shadow
+      }
+    }
+    EXPECT_GT(render.stats.reflection_rays, 0u) << spec;
+  }
+}
+
 // --- Frames: conservation, determinism, skip equivalence ----------------------------------
 
 TEST(TniFrame, SmallestQueuesAndBuffersNeitherLoseRaysNorDeadlock) {
@@ -285,7 +315,7 @@ TEST(TniFrame, SmallestQueuesAndBuffersNeitherLoseRaysNorDeadlock) {
     const FrameResult r = run(p, cfg, i % 3 == 0 ? LvbMode::kExact : LvbMode::kOff);
     expect_verified(r, "small configuration");
     // Every ray dispatched came back once, and the shader saw them all.
-    const std::uint64_t rays = r.primary_rays + r.shadow_rays + r.leaf_only_rays;
+    const std::uint64_t rays = r.primary_rays + r.secondary_rays + r.shadow_rays + r.leaf_only_rays;
     EXPECT_EQ(r.stats["rays"]["dispatched"].get<std::uint64_t>(), rays);
     EXPECT_EQ(r.stats["rays"]["finished"], r.stats["rays"]["dispatched"]);
   }

@@ -1,7 +1,7 @@
 #include "lvbrt/render/lvb_shadow_policy.h"
 
 #include "lvbrt/lvb/lvb_builder.h"
-#include "lvbrt/render/optics.h"
+#include "lvbrt/geometry/optics.h"
 
 namespace lvbrt {
 

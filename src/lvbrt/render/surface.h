@@ -5,12 +5,12 @@
 
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/geometry/ray.h"
-#include "lvbrt/lvb/shadow_ray.h"
+#include "lvbrt/lvb/hit_rays.h"
 #include "lvbrt/scene/scene.h"
 
 namespace lvbrt {
 
-/// The hit's geometry (lvb/shadow_ray.h) and what shading adds: material and texture colour.
+/// The hit's geometry (lvb/hit_rays.h) and what shading adds: material and texture colour.
 struct SurfacePoint : HitGeometry {
   const Material* material = nullptr;
   Rgb texture{1, 1, 1};    ///< linear texture colour (white when untextured)

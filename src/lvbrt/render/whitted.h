@@ -25,7 +25,7 @@
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/render/image.h"
 #include "lvbrt/render/light_test_map.h"
-#include "lvbrt/render/optics.h"
+#include "lvbrt/geometry/optics.h"
 #include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/render_options.h"
 #include "lvbrt/render/render_stats.h"
@@ -43,8 +43,6 @@ struct RenderResult {
 };
 
 namespace whitted_detail {
-
-inline float max_component(const Rgb& c) { return std::max({c.r, c.g, c.b}); }
 
 /// A ray of the current bounce: the product of the weights on its path and its pixel.
 struct PathRay {
@@ -225,47 +223,18 @@ class WhittedTracer {
     }
 
     // Secondary rays: mirror reflection weighted by the specular colour, refraction by T.
-    const bool transmissive = m.transmittance > 0;
-    if (!has_specular && !transmissive) return;
+    if (!has_specular && !(m.transmittance > 0)) return;
     if (depth >= options_.max_depth) {
       ++stats.depth_limited;
       return;
     }
-    const Vec3f& d = r.ray.dir;
-    Rgb reflection_weight = r.weight * m.specular;
-    bool tir = false;
-    if (transmissive) {
-      const Rgb weight = r.weight * m.transmittance;
-      const float ior = m.ior > 0 ? m.ior : 1.0f;
-      // Entering when the ray hits the front (winding) side, leaving otherwise.
-      const float eta = sp.front_face ? 1.0f / ior : ior;
-      std::optional<Vec3f> t = refract(d, ns, eta);
-      if (t && dot(*t, ng) >= 0) t = refract(d, ng, eta);  // shading normal bent it outwards
-      if (!t) {
-        tir = true;
-        reflection_weight += weight;  // total internal reflection: the refracted share reflects
-      } else if (max_component(weight) >= options_.min_weight) {
-        Ray ray;
-        ray.org = offset_ray_origin(sp.position, -ng, sp.epsilon);
-        ray.dir = *t;
-        ray.tmin = sp.epsilon;
-        s.next.push_back({ray, weight, r.pixel, true});
-      } else {
-        ++stats.cut_off;
-      }
+    const SecondaryRays next = secondary_rays(m, sp, r.ray.dir, r.weight, options_.min_weight);
+    if (next.refraction) s.next.push_back({next.refraction->ray, next.refraction->weight, r.pixel, true});
+    if (next.reflection) {
+      s.next.push_back({next.reflection->ray, next.reflection->weight, r.pixel, false});
+      stats.total_internal_reflections += next.total_internal_reflection;
     }
-    if (max_component(reflection_weight) >= options_.min_weight) {
-      Vec3f dir = normalize(reflect(d, ns));
-      if (dot(dir, ng) <= 0) dir = normalize(reflect(d, ng));
-      Ray ray;
-      ray.org = offset_ray_origin(sp.position, ng, sp.epsilon);
-      ray.dir = dir;
-      ray.tmin = sp.epsilon;
-      s.next.push_back({ray, reflection_weight, r.pixel, false});
-      stats.total_internal_reflections += tir;
-    } else if (max_component(reflection_weight) > 0) {
-      ++stats.cut_off;
-    }
+    stats.cut_off += next.cut_off;
   }
 
   const Scene& scene_;

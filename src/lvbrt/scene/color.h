@@ -14,4 +14,7 @@ struct Rgb {
   friend constexpr Rgb operator*(float s, const Rgb& a) { return a * s; }
 };
 
+/// The largest component (a secondary ray's weight is compared with min_weight by it).
+constexpr float max_component(const Rgb& c) { return c.r > c.g ? (c.r > c.b ? c.r : c.b) : (c.g > c.b ? c.g : c.b); }
+
 }  // namespace lvbrt

@@ -69,6 +69,9 @@ class alignas(64) L1Cache final : public Component {
     return look_up(line, token, now);
   }
 
+  /// A lookup of `addr` will come: the host may fetch its tag set now (a hint for owners that
+  /// know their next addresses early; changes nothing simulated).
+  void prefetch(std::uint64_t addr) const { tags_.prefetch(addr >> line_shift_); }
   /// The line number of a byte address.
   std::uint64_t line_of(std::uint64_t addr) const { return addr >> line_shift_; }
   /// Right after access() returned Miss, until this cache's next tick: how many lookups of

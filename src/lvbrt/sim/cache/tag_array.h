@@ -25,6 +25,8 @@ class TagArray {
     while (++w != end);
     return false;
   }
+  /// Asks the host to bring a line's set into its cache (a hint; changes nothing simulated).
+  void prefetch(std::uint64_t line) const { __builtin_prefetch(ways_of_sets_.data() + set_base(line)); }
   /// Looks a line up without touching the LRU order.
   bool contains(std::uint64_t line) const;
   /// Installs a line known to be absent (a cache filling the line it missed, which nothing

@@ -1,8 +1,9 @@
 #pragma once
 // A whole frame on the simulated T&I engine (tni-simulator.md §2.4): the camera's primary
-// rays, then the shader's shadow rays with the Shadow Culling Unit in front (LVB off, paper or
-// exact), in the configured schedule. "all" is the primary pass plus the shadow pass, "shadow"
-// the shadow pass alone, as the paper's Table 6 (docs/sim.md "Frames").
+// rays, with max_depth > 0 each generation of reflection and refraction rays, then the
+// shader's shadow rays of every hit with the Shadow Culling Unit in front (LVB off, paper or
+// exact), in the configured schedule. "all" is every pass, "shadow" the shadow pass alone, as
+// the paper's Table 6 (docs/sim.md "Frames").
 
 #include <cstdint>
 #include <functional>
@@ -32,8 +33,9 @@ struct FrameOptions {
   std::vector<TraceEntry>* trace = nullptr;
 };
 
-/// One pass of the schedule: its name ("primary", "shadow", "shadow (separate run)"), its
-/// simulated core cycles and the rays it dispatched.
+/// One pass of the schedule: its name ("primary", "reflection/refraction N", "shadow", or for
+/// the interleaved schedule "all rays" and "shadow (separate run)"), its simulated core
+/// cycles and the rays it dispatched.
 struct PassResult {
   std::string name;
   Cycle cycles = 0;
@@ -54,11 +56,12 @@ struct FrameResult {
   double ms_all() const { return static_cast<double>(all_cycles) / (core_mhz * 1000); }
   double ms_shadow() const { return static_cast<double>(shadow_cycles) / (core_mhz * 1000); }
   std::uint64_t primary_rays = 0, primary_hits = 0, shadow_rays = 0, leaf_only_rays = 0;
+  std::uint64_t secondary_rays = 0, secondary_hits = 0;  ///< reflection and refraction (max_depth > 0)
   std::vector<LightCulling> lights;
   /// Unit passes per ray kind, summed: what the traversal cost.
   std::uint64_t trv_passes = 0, list_passes = 0, ist_passes = 0, restarts = 0;
   /// With verify: rays checked and answers that differ from the software kd-tree's.
-  std::uint64_t verified = 0, primary_mismatches = 0, shadow_mismatches = 0;
+  std::uint64_t verified = 0, closest_mismatches = 0, shadow_mismatches = 0;
   double host_seconds = 0;
   std::uint64_t engine_steps = 0, engine_ticks = 0;
   nlohmann::json stats;  ///< the memory system's and the units' statistics (separate runs under "shadow_run")

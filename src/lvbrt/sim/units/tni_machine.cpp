@@ -39,26 +39,39 @@ struct TniMachine::RayState {
 
 namespace {
 
-// A FIFO of (cycle, ray) on a ring that grows when full (a unit's queues hold at most the
-// rays of the machine, so it stops growing early).
+// A queue of (cycle, ray) in cycle order on a ring that grows when full (a unit's queues hold
+// at most the rays of the machine, so it stops growing early). Entries of one cycle keep a
+// priority order, then arrival order.
 class RayFifo {
  public:
   struct Entry {
     Cycle cycle;
+    std::uint32_t priority;
     std::uint32_t ray;
   };
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
   const Entry& front() const { return buf_[head_]; }
-  void push_back(Cycle c, std::uint32_t r) {
-    if (size_ == buf_.size()) grow();
-    buf_[(head_ + size_) & (buf_.size() - 1)] = {c, r};
-    ++size_;
-  }
+  void push_back(Cycle c, std::uint32_t r) { insert({c, 0, r}); }
   void push_front(Cycle c, std::uint32_t r) {
     if (size_ == buf_.size()) grow();
     head_ = (head_ + buf_.size() - 1) & (buf_.size() - 1);
-    buf_[head_] = {c, r};
+    buf_[head_] = {c, 0, r};
+    ++size_;
+  }
+  /// Inserts behind every entry of an earlier cycle, or of the same cycle and a priority not
+  /// after this one's: entries arrive nearly in order, so this is usually a push at the back.
+  void insert(const Entry& e) {
+    if (size_ == buf_.size()) grow();
+    const std::size_t mask = buf_.size() - 1;
+    std::size_t at = size_;
+    while (at > 0) {
+      const Entry& before = buf_[(head_ + at - 1) & mask];
+      if (before.cycle < e.cycle || (before.cycle == e.cycle && before.priority <= e.priority)) break;
+      buf_[(head_ + at) & mask] = before;
+      --at;
+    }
+    buf_[(head_ + at) & mask] = e;
     ++size_;
   }
   void pop_front() {
@@ -79,7 +92,10 @@ class RayFifo {
 
 }  // namespace
 
-// One unit: its inputs, started ops waiting for their next line, pipeline, and its L1's queues.
+// One unit: its input, started ops waiting for their next line, and its L1's queues. The
+// pipeline itself needs no queue: an op's functional step runs when the op enters it (its
+// line has arrived: nothing it reads can change before its exit), and its result is handed on
+// with the exit cycle, so a unit is visited only to issue.
 struct TniMachine::Unit {
   Type type = kTrv;
   std::uint32_t latency = 1;
@@ -88,25 +104,16 @@ struct TniMachine::Unit {
   TimedQueue<std::uint8_t>* retries = nullptr;
   unsigned line_shift = 6;
   Cycle hit_latency = 0;
-  // Inputs by source, each in ready order (one delay per source): the unit's own pipeline
-  // looping a ray back, rays handed over by other units, fresh rays from the dispatcher. A
-  // cycle's ready inputs are taken in this order [open]: the paper does not say how a unit
-  // arbitrates; this keeps rays in flight from waiting behind new ones.
-  RayFifo input[kInputs];
+  // Rays handed to the unit, by ready cycle. A cycle's ready inputs are taken in the order of
+  // their source [open]: the unit's own pipeline looping a ray back, other units, fresh rays
+  // from the dispatcher (the paper does not say how a unit arbitrates; this keeps rays in
+  // flight from waiting behind new ones).
+  RayFifo input;
   RayFifo pending;   // started ops whose next line access is due (before new input), by earliest cycle
-  RayFifo pipe;      // in issue order, so in exit order
   bool blocked = false;           // a lookup stalled: waits for the L1's retry notice
   Cycle stalled_at = 0;
   Cycle busy_until = 0;           // replaying answers until this cycle
-  // The input whose head is taken next (kInputs when none), and that head's ready cycle.
-  std::size_t next_input() const {
-    std::size_t best = kInputs;
-    for (std::size_t i = 0; i < kInputs; ++i)
-      if (!input[i].empty() && (best == kInputs || input[i].front().cycle < input[best].front().cycle)) best = i;
-    return best;
-  }
 };
-
 
 TniMachine::TniMachine(MemorySystem& memory, const TniConfig& config, const KdTree& tree, const SceneImage& image,
                        RayFeed& feed, bool read_lvb_headers)
@@ -131,7 +138,7 @@ TniMachine::TniMachine(MemorySystem& memory, const TniConfig& config, const KdTr
   for (int t = 0; t < 3; ++t) {
     const std::string p = std::string("units.") + names[t] + ".";
     counters_[t] = {&memory.stats().counter(p + "issue_cycles", "cycles in which a unit issued a lookup or took a replayed answer"),
-                    &memory.stats().counter(p + "passes", "passes completed (ops out of the pipeline)"),
+                    &memory.stats().counter(p + "passes", "passes (ops through the pipeline)"),
                     &memory.stats().counter(p + "stall_cycles", "cycles units waited after a full RAB refused a lookup"),
                     &memory.stats().counter(p + "stalls", "lookups a full RAB refused")};
   }
@@ -217,9 +224,14 @@ void TniMachine::visit_dispatcher(Cycle now) {
 
 // --- Routing between units ---------------------------------------------------------------
 
+// The ray's op at unit u is known now: its addresses are set here, and the host is asked for
+// what the op will read (the unit's tag set, the node or triangle), which with about a
+// thousand rays in flight is rarely in its caches.
 void TniMachine::to_unit(std::size_t u, std::uint32_t r, Cycle ready, Input source) {
-  unit_[u].input[source].push_back(ready, r);
-  __builtin_prefetch(&pool_[r]);  // its next pass starts with its state
+  Unit& un = unit_[u];
+  start_op(u, r);
+  un.l1->prefetch(pool_[r].line[0] << un.line_shift);
+  un.input.insert({ready, source, r});
   // The unit being visited is rescheduled after its visit anyway.
   if (u != visiting_) lower_due(u + 1, ready);
 }
@@ -293,8 +305,8 @@ void TniMachine::start_op(std::size_t u, std::uint32_t r) {
     case kTrv: {
       // A restart's re-descent fetches the ancestors of the walk's node, top down.
       std::uint32_t node = s.walk.node();
-      // The pass's functional step reads the node when it leaves the pipeline: have the host
-      // fetch it meanwhile (the rays in flight are spread over the whole tree).
+      // The pass's functional step reads the node when its line arrives: have the host fetch
+      // it meanwhile (the rays in flight are spread over the whole tree).
       __builtin_prefetch(&tree_.nodes()[node]);
       for (std::uint32_t i = 0; i < s.restart_left; ++i) node = image_.parent(node);
       s.line[0] = image_.node_address(node) >> un.line_shift;
@@ -332,7 +344,8 @@ bool TniMachine::access_line(std::size_t u, std::uint32_t r, Cycle now) {
   return true;  // a miss parks the ray in the RAB row of its line
 }
 
-// Ray r's line is there in cycle c (a hit, or its RAB row's replay): the next line, or the pipeline.
+// Ray r's line is there in cycle c (a hit, or its RAB row's replay): the next line, or the
+// pipeline, out of which the op comes `latency` cycles later with its result.
 void TniMachine::line_arrived(std::size_t u, std::uint32_t r, Cycle c) {
   Unit& un = unit_[u];
   RayState& s = pool_[r];
@@ -340,7 +353,7 @@ void TniMachine::line_arrived(std::size_t u, std::uint32_t r, Cycle c) {
     un.pending.push_back(c + 1, r);
     return;
   }
-  un.pipe.push_back(c + un.hit_latency + un.latency, r);
+  complete(u, r, c + un.hit_latency + un.latency);
 }
 
 void TniMachine::complete(std::size_t u, std::uint32_t r, Cycle now) {
@@ -423,11 +436,6 @@ void TniMachine::visit_unit(std::size_t u, Cycle now) {
       un.blocked = false;
     }
   }
-  while (!un.pipe.empty() && un.pipe.front().cycle <= now) {
-    const std::uint32_t r = un.pipe.front().ray;
-    un.pipe.pop_front();
-    complete(u, r, now);
-  }
   // One issue per cycle: a replayed answer first, then a started op's next line, then new input.
   if (now >= un.busy_until) {
     if (un.responses->ready(now)) {
@@ -437,15 +445,13 @@ void TniMachine::visit_unit(std::size_t u, Cycle now) {
         return Cycle{run.count};
       });
     } else if (!un.blocked) {
-      const std::size_t in = un.next_input();
       if (!un.pending.empty() && un.pending.front().cycle <= now) {
         const std::uint32_t r = un.pending.front().ray;
         un.pending.pop_front();
         if (!access_line(u, r, now)) un.pending.push_front(now + 1, r);
-      } else if (in != kInputs && un.input[in].front().cycle <= now) {
-        const std::uint32_t r = un.input[in].front().ray;
-        un.input[in].pop_front();
-        start_op(u, r);
+      } else if (!un.input.empty() && un.input.front().cycle <= now) {
+        const std::uint32_t r = un.input.front().ray;
+        un.input.pop_front();
         if (!access_line(u, r, now)) un.pending.push_front(now + 1, r);
       }
     }
@@ -455,8 +461,7 @@ void TniMachine::visit_unit(std::size_t u, Cycle now) {
 
 void TniMachine::reschedule_unit(std::size_t u, Cycle now) {
   Unit& un = unit_[u];
-  Cycle due = un.l1->owner_visit();
-  if (!un.pipe.empty()) due = std::min(due, un.pipe.front().cycle);
+  const Cycle due = un.l1->owner_visit();
   const Cycle earliest_issue = std::max(now + 1, un.busy_until);
   Cycle issue = kNever;
   if (!un.responses->empty()) issue = std::max(earliest_issue, un.responses->next_ready());
@@ -464,8 +469,7 @@ void TniMachine::reschedule_unit(std::size_t u, Cycle now) {
     if (!un.retries->empty()) issue = std::min(issue, std::max(now + 1, un.retries->next_ready()));
   } else {
     if (!un.pending.empty()) issue = std::min(issue, std::max(earliest_issue, un.pending.front().cycle));
-    const std::size_t in = un.next_input();
-    if (in != kInputs) issue = std::min(issue, std::max(earliest_issue, un.input[in].front().cycle));
+    if (!un.input.empty()) issue = std::min(issue, std::max(earliest_issue, un.input.front().cycle));
   }
   due_.set_due(u + 1, std::min(due, issue));
 }
@@ -532,10 +536,9 @@ void TniMachine::dump(std::ostream& os) const {
   os << "rays in flight " << in_flight_ << ", output " << output_.size();
   for (std::size_t u = 0; u < units_; ++u) {
     const Unit& un = unit_[u];
-    const std::size_t inputs = un.input[0].size() + un.input[1].size() + un.input[2].size();
-    if (inputs == 0 && un.pending.empty() && un.pipe.empty() && !un.blocked) continue;
-    os << "\n    unit " << u << ": input " << inputs << ", pending " << un.pending.size() << ", pipeline "
-       << un.pipe.size() << (un.blocked ? ", blocked on a full RAB" : "") << ", RAB rows in use " << un.l1->rows_in_use();
+    if (un.input.empty() && un.pending.empty() && !un.blocked) continue;
+    os << "\n    unit " << u << ": input " << un.input.size() << ", pending " << un.pending.size()
+       << (un.blocked ? ", blocked on a full RAB" : "") << ", RAB rows in use " << un.l1->rows_in_use();
   }
 }
 

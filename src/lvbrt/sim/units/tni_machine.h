@@ -105,7 +105,7 @@ class TniMachine final : public Component {
   struct Unit;       // one unit's queues and pipeline
   enum Type : std::uint8_t { kTrv = 0, kList = 1, kIst = 2 };
   // Where a unit's input came from (Unit::input): its own pipeline, another unit, the dispatcher.
-  enum Input : std::uint8_t { kLoop = 0, kHandedOver = 1, kFresh = 2, kInputs = 3 };
+  enum Input : std::uint8_t { kLoop = 0, kHandedOver = 1, kFresh = 2 };
   static constexpr std::size_t kNoUnit = ~std::size_t{0};
 
   void visit_dispatcher(Cycle now);

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
+#include "lvbrt/geometry/optics.h"
 #include "lvbrt/geometry/triangle.h"
-#include "lvbrt/render/optics.h"
 
 namespace lvbrt {
 namespace {

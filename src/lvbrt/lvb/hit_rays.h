@@ -1,8 +1,11 @@
 #pragma once
-// A hit's shadow tests as the renderer traces them: the hit's geometry (position, normals,
-// self-intersection margin) and the shadow ray to a light. Shared by the renderer
-// (render/whitted.h) and the simulator's shader (sim/units), so both ask the light visibility
-// bits about the same tests and trace the same rays.
+// The rays a hit spawns, as the renderer traces them: the hit's geometry (position, normals,
+// self-intersection margin), the shadow ray to a light, and the Whitted reflection and
+// refraction rays. Shared by the renderer (render/whitted.h) and the simulator's shader
+// (sim/units), so both ask the light visibility bits about the same tests and trace the same
+// rays. (Here because lvb is the one module both see that knows hits and scenes.)
+
+#include <optional>
 
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/geometry/ray.h"
@@ -34,5 +37,23 @@ struct HitToLight {
 /// not face the light needs no ray (the renderer counts it as facing away); its ray is still
 /// filled in, for a caller that traces every test (the simulator's paper convention).
 HitToLight toward_light(const HitGeometry& g, const Vec3f& light);
+
+/// A secondary ray and its path weight (the product of specular colours and transmittances).
+struct SpawnedRay {
+  Ray ray;
+  Rgb weight;
+};
+
+/// The Whitted secondary rays of a hit of material `m` by a ray of direction `dir` and path
+/// weight `weight`: refraction (transmittance > 0; on total internal reflection its share
+/// joins the reflection) and mirror reflection (specular or the TIR share), each only when its
+/// weight reaches `min_weight` (else counted in cut_off).
+struct SecondaryRays {
+  std::optional<SpawnedRay> refraction, reflection;
+  bool total_internal_reflection = false;
+  int cut_off = 0;
+};
+SecondaryRays secondary_rays(const Material& m, const HitGeometry& g, const Vec3f& dir, const Rgb& weight,
+                             float min_weight);
 
 }  // namespace lvbrt

@@ -1,5 +1,6 @@
-#include "lvbrt/lvb/shadow_ray.h"
+#include "lvbrt/lvb/hit_rays.h"
 
+#include "lvbrt/geometry/optics.h"
 #include "lvbrt/geometry/ray_offset.h"
 
 namespace lvbrt {
@@ -48,6 +49,46 @@ HitToLight toward_light(const HitGeometry& g, const Vec3f& light) {
   s.ray.tmin = g.epsilon;
   s.ray.tmax = len * (1.0f - 1e-5f);  // never the light's own position
   return s;
+}
+
+SecondaryRays secondary_rays(const Material& m, const HitGeometry& g, const Vec3f& d, const Rgb& weight,
+                             float min_weight) {
+  SecondaryRays out;
+  const Vec3f& ng = g.geometric_normal;
+  const Vec3f& ns = g.shading_normal;
+  Rgb reflection_weight = weight * m.specular;
+  if (m.transmittance > 0) {
+    const Rgb w = weight * m.transmittance;
+    const float ior = m.ior > 0 ? m.ior : 1.0f;
+    // Entering when the ray hits the front (winding) side, leaving otherwise.
+    const float eta = g.front_face ? 1.0f / ior : ior;
+    std::optional<Vec3f> t = refract(d, ns, eta);
+    if (t && dot(*t, ng) >= 0) t = refract(d, ng, eta);  // shading normal bent it outwards
+    if (!t) {
+      out.total_internal_reflection = true;
+      reflection_weight += w;  // total internal reflection: the refracted share reflects
+    } else if (max_component(w) >= min_weight) {
+      Ray ray;
+      ray.org = offset_ray_origin(g.position, -ng, g.epsilon);
+      ray.dir = *t;
+      ray.tmin = g.epsilon;
+      out.refraction = SpawnedRay{ray, w};
+    } else {
+      ++out.cut_off;
+    }
+  }
+  if (max_component(reflection_weight) >= min_weight) {
+    Vec3f dir = normalize(reflect(d, ns));
+    if (dot(dir, ng) <= 0) dir = normalize(reflect(d, ng));
+    Ray ray;
+    ray.org = offset_ray_origin(g.position, ng, g.epsilon);
+    ray.dir = dir;
+    ray.tmin = g.epsilon;
+    out.reflection = SpawnedRay{ray, reflection_weight};
+  } else if (max_component(reflection_weight) > 0) {
+    ++out.cut_off;
+  }
+  return out;
 }
 
 }  // namespace lvbrt
