@@ -2,6 +2,7 @@
 // Pieces shared by the subcommands: the scene options every command takes, value parsing
 // with errors that name the option, and loading with warnings reported on stderr.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,10 @@ struct LoadedScene {
 
 /// Loads, applies camera overrides and prints warnings to stderr. Throws InputError/UsageError.
 LoadedScene load(const SceneArgs& args);
+
+/// The machine's physical memory in bytes (0 when unknown): work whose estimate passes it is
+/// refused before it allocates.
+std::uint64_t host_memory_bytes();
 
 /// Runs the whole program: parses, dispatches, maps errors to exit codes (0 ok, 2 bad input
 /// or usage, 1 internal failure).

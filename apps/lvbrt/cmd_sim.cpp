@@ -92,6 +92,11 @@ void run(const SimArgs& a) {
   if (a.scene.height) cfg.frame.height = static_cast<std::uint32_t>(*a.scene.height);
   if (!a.schedule.empty())
     cfg.frame.schedule = a.schedule == "interleaved" ? sim::Schedule::kInterleaved : sim::Schedule::kTwoPass;
+  const std::uint64_t host = host_memory_bytes(), need = sim::frame_host_bytes(cfg, 0);
+  if (host != 0 && need > host)
+    throw UsageError(fmt("sim: a %ux%u frame (max depth %u) needs about %.1f GiB of host memory, more than this machine's %.1f GiB",
+                         cfg.frame.width, cfg.frame.height, cfg.frame.max_depth, static_cast<double>(need) / (1u << 30),
+                         static_cast<double>(host) / (1u << 30)));
   const LvbMode mode = parse_lvb_mode(a.lvb);
   const LvbBounds bounds = parse_lvb_bounds(a.bounds);
   std::ofstream json_out;

@@ -81,11 +81,9 @@ void print_text(const sim::MemoryConfig& cfg, const std::string& source, const s
 // A configuration larger than the machine would be killed for memory while it is built (the
 // tag arrays and buffers are written when allocated): refuse it first, naming the file.
 void check_fits_host(const sim::MemoryConfig& cfg, const std::string& source) {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page <= 0) return;
-  const auto host = static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+  const std::uint64_t host = host_memory_bytes();
   const std::uint64_t need = cfg.host_bytes();
-  if (need <= host) return;
+  if (host == 0 || need <= host) return;
   const auto gib = [](std::uint64_t b) { return fmt("%.1f GiB", static_cast<double>(b) / (1u << 30)); };
   throw InputError(FileLoc{source, 0}, "the memory system needs about " + gib(need) + " of host memory (caches, RABs, MSHRs), more than this machine's " +
                                            gib(host) + "; reduce the unit counts, cache sizes or rab rows x rays_per_row");

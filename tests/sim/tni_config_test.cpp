@@ -121,6 +121,8 @@ TEST(SimCli, BadInputExitsTwoWithOneLine) {
       {"sim builtin:city --lvb maybe", "--lvb"},
       {"sim builtin:city --schedule sometimes", "--schedule"},
       {"sim nosuch.aff", "nosuch.aff"},
+      // 2^30 pixels' rays and hits: refused before anything is allocated.
+      {"sim builtin:city --width 32768 --height 32768", "of host memory, more than this machine's"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);

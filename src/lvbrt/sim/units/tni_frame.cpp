@@ -322,6 +322,17 @@ FrameResult simulate_frame(const Scene& scene, const KdTree& tree, const LvbTabl
   return out;
 }
 
+std::uint64_t frame_host_bytes(const TniConfig& config, std::size_t lights) {
+  (void)lights;  // shadow rays are generated as they are dispatched, never stored
+  const std::uint64_t pixels = std::uint64_t{config.frame.width} * config.frame.height;
+  std::uint64_t per_pixel = 1, generation = 1;
+  for (std::uint32_t d = 0; d < config.frame.max_depth && per_pixel < 64; ++d) per_pixel += generation *= 2;
+  per_pixel = std::min<std::uint64_t>(per_pixel, 64);
+  constexpr std::uint64_t kPathBytes = 80, kRayStateBytes = 1024;  // a Path entry; a pooled ray (its walk's stack)
+  return config.memory.host_bytes() + std::uint64_t{config.memory.units[0].count} * config.trv.ray_slots * kRayStateBytes +
+         pixels * per_pixel * kPathBytes;
+}
+
 nlohmann::json to_json(const FrameResult& r) {
   nlohmann::json j;
   for (const PassResult& p : r.passes) j["passes"].push_back({{"name", p.name}, {"cycles", p.cycles}, {"rays", p.rays}});

@@ -73,6 +73,13 @@ struct FrameResult {
 FrameResult simulate_frame(const Scene& scene, const KdTree& tree, const LvbTable* lvb, const TniConfig& config,
                            const FrameOptions& options);
 
+/// About how many bytes of host memory simulating a frame of `config` with `lights` lights
+/// takes beyond the scene and tree: the memory system (MemoryConfig::host_bytes), the ray
+/// pool, and the closest-hit rays with their hits (every generation of a max_depth > 0 frame
+/// counted as up to two rays per ray before it, the reflection and the refraction, capped at
+/// 64 per pixel), so a caller can refuse a frame the machine cannot hold.
+std::uint64_t frame_host_bytes(const TniConfig& config, std::size_t lights);
+
 /// A frame's result as JSON (passes, ms, rays, culling per light, unit passes, verification,
 /// host time, statistics).
 nlohmann::json to_json(const FrameResult& r);
