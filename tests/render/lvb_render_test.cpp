@@ -17,6 +17,7 @@
 #include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
 #include "support/exact_ray.h"
+#include "support/random_scene.h"
 #include "support/test_scenes.h"
 
 namespace lvbrt {
@@ -27,38 +28,6 @@ constexpr int kRandomScenes = 200;
 #else
 constexpr int kRandomScenes = 25;
 #endif
-
-// A random triangle soup with random lights (some inside its bounds), seen from outside.
-Scene random_scene(std::mt19937_64& rng) {
-  std::uniform_real_distribution<float> u(-1, 1);
-  Scene s;
-  s.source = "random";
-  const int n = 30 + static_cast<int>(rng() % 200);
-  const float size = 0.1f + 0.3f * float(rng() % 4) / 4;
-  for (int i = 0; i < n; ++i) {
-    const Vec3f c{u(rng), u(rng), u(rng)};
-    Triangle t;
-    for (int k = 0; k < 3; ++k) {
-      t.v[k] = static_cast<std::uint32_t>(s.positions.size());
-      s.positions.push_back(c + Vec3f{u(rng), u(rng), u(rng)} * size);
-    }
-    s.triangles.push_back(t);
-  }
-  Material m;
-  m.specular = Rgb{0.3f, 0.3f, 0.3f};  // some reflection rays, whose hits also use the bits
-  m.shininess = 20;
-  s.materials = {m};
-  s.meshes = {MeshInfo{0, kNoIndex, 0, static_cast<std::uint32_t>(n), FileLoc{"random", 0}}};
-  const int lights = 1 + static_cast<int>(rng() % 4);
-  for (int i = 0; i < lights; ++i) s.lights.push_back({Vec3d{u(rng) * 2.0, u(rng) * 2.0, u(rng) * 2.0}, Rgb{0.5f, 0.5f, 0.5f}, ""});
-  s.camera.from = {3, 2, 4};
-  s.camera.at = {0, 0, 0};
-  s.camera.width = 40;
-  s.camera.height = 30;
-  s.camera.fov_y_deg = 45;
-  s.ambient = Rgb{0.1f, 0.1f, 0.1f};
-  return s;
-}
 
 /// One culled shadow test as the renderer proposed it.
 struct CulledTest {
@@ -172,7 +141,7 @@ TEST(LvbRender, EveryModeKeepsItsPromiseOnRandomScenes) {
     std::uint64_t culled[2] = {0, 0}, blocked = 0, wrong = 0;
     const int scenes = kRandomScenes;
     for (int i = 0; i < scenes; ++i) {
-      const Scene scene = random_scene(rng);
+      const Scene scene = testing::random_scene(rng);
       for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
         const Outcome o = render_both_ways(scene, m.mode, bounds, kdtree_preset(i % 3 ? "default" : "paper"), 2);
         expect_promise_kept(m, o, "scene " + std::to_string(i) + ", " + to_string(bounds));
@@ -244,7 +213,7 @@ TEST(LvbRender, LightTestMapMatchesTheCounters) {
   std::mt19937_64 rng(31);
   std::uint64_t culled = 0;
   for (int i = 0; i < kRandomScenes / 4; ++i) {
-    const Scene scene = random_scene(rng);
+    const Scene scene = testing::random_scene(rng);
     const KdTree tree = KdTree::build(scene.triangle_vertices());
     const LvbResult bits = compute_lvb(tree, scene.light_positions(), {LvbBounds::kTight, LvbMethod::kHierarchical});
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {

@@ -25,7 +25,7 @@
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/render/image.h"
 #include "lvbrt/render/light_test_map.h"
-#include "lvbrt/render/optics.h"
+#include "lvbrt/geometry/optics.h"
 #include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/render_options.h"
 #include "lvbrt/render/render_stats.h"
@@ -43,8 +43,6 @@ struct RenderResult {
 };
 
 namespace whitted_detail {
-
-inline float max_component(const Rgb& c) { return std::max({c.r, c.g, c.b}); }
 
 /// A ray of the current bounce: the product of the weights on its path and its pixel.
 struct PathRay {
@@ -185,36 +183,26 @@ class WhittedTracer {
     const Rgb diffuse = m.diffuse * sp.texture;
     const bool has_specular = max_component(m.specular) > 0;
     const Vec3f view = -r.ray.dir;
-    const Vec3f shadow_org = offset_ray_origin(sp.position, ng, sp.epsilon);
     for (std::uint32_t li = 0; li < scene_.lights.size(); ++li) {
       const PointLight& light = scene_.lights[li];
       LightStats& ls = stats.lights[li];
       const bool mapped = depth == 0 && !s.map.empty() && li == static_cast<std::uint32_t>(options_.light_map);
       ++ls.tests;
-      const Vec3f lp(light.position);
-      const Vec3f to_light = lp - sp.position;
-      const float dist = length(to_light);
-      const Vec3f l = dist > 0 ? to_light / dist : Vec3f{};
-      const float n_dot_l = dot(ns, l);
+      const HitToLight test = toward_light(sp, Vec3f(light.position));
       // Behind the surface (geometrically or for the shading normal): no light, no ray.
-      if (!(dist > 0) || dot(ng, to_light) <= 0 || n_dot_l <= 0) {
+      if (!test.faces_light) {
         ++ls.facing_away;
         if (mapped) ++s.map[r.pixel].facing_away;
         continue;
       }
-      Rgb c = diffuse * n_dot_l;
+      const Vec3f& l = test.to_light_unit;
+      Rgb c = diffuse * test.n_dot_l;
       if (has_specular) {
         const float r_dot_v = dot(reflect(-l, ns), view);
         if (r_dot_v > 0) c += m.specular * std::pow(r_dot_v, m.shininess);
       }
       c = r.weight * light.color * c;
-      Ray shadow;
-      shadow.org = shadow_org;
-      const Vec3f d = lp - shadow_org;
-      const float len = length(d);
-      shadow.dir = len > 0 ? d / len : l;
-      shadow.tmin = sp.epsilon;
-      shadow.tmax = len * (1.0f - 1e-5f);  // never the light's own position
+      Ray shadow = test.ray;
       const ShadowQuery query{sp.position, ng, hit.triangle, hit.leaf, li, depth};
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
@@ -235,47 +223,18 @@ class WhittedTracer {
     }
 
     // Secondary rays: mirror reflection weighted by the specular colour, refraction by T.
-    const bool transmissive = m.transmittance > 0;
-    if (!has_specular && !transmissive) return;
+    if (!has_specular && !(m.transmittance > 0)) return;
     if (depth >= options_.max_depth) {
       ++stats.depth_limited;
       return;
     }
-    const Vec3f& d = r.ray.dir;
-    Rgb reflection_weight = r.weight * m.specular;
-    bool tir = false;
-    if (transmissive) {
-      const Rgb weight = r.weight * m.transmittance;
-      const float ior = m.ior > 0 ? m.ior : 1.0f;
-      // Entering when the ray hits the front (winding) side, leaving otherwise.
-      const float eta = sp.front_face ? 1.0f / ior : ior;
-      std::optional<Vec3f> t = refract(d, ns, eta);
-      if (t && dot(*t, ng) >= 0) t = refract(d, ng, eta);  // shading normal bent it outwards
-      if (!t) {
-        tir = true;
-        reflection_weight += weight;  // total internal reflection: the refracted share reflects
-      } else if (max_component(weight) >= options_.min_weight) {
-        Ray ray;
-        ray.org = offset_ray_origin(sp.position, -ng, sp.epsilon);
-        ray.dir = *t;
-        ray.tmin = sp.epsilon;
-        s.next.push_back({ray, weight, r.pixel, true});
-      } else {
-        ++stats.cut_off;
-      }
+    const SecondaryRays next = secondary_rays(m, sp, r.ray.dir, r.weight, options_.min_weight);
+    if (next.refraction) s.next.push_back({next.refraction->ray, next.refraction->weight, r.pixel, true});
+    if (next.reflection) {
+      s.next.push_back({next.reflection->ray, next.reflection->weight, r.pixel, false});
+      stats.total_internal_reflections += next.total_internal_reflection;
     }
-    if (max_component(reflection_weight) >= options_.min_weight) {
-      Vec3f dir = normalize(reflect(d, ns));
-      if (dot(dir, ng) <= 0) dir = normalize(reflect(d, ng));
-      Ray ray;
-      ray.org = offset_ray_origin(sp.position, ng, sp.epsilon);
-      ray.dir = dir;
-      ray.tmin = sp.epsilon;
-      s.next.push_back({ray, reflection_weight, r.pixel, false});
-      stats.total_internal_reflections += tir;
-    } else if (max_component(reflection_weight) > 0) {
-      ++stats.cut_off;
-    }
+    stats.cut_off += next.cut_off;
   }
 
   const Scene& scene_;
