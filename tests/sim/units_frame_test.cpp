@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <deque>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/lvb/lvb_builder.h"
@@ -166,50 +169,139 @@ TEST(TniUnits, WarmRayTakesTheLatencySum) {
   }
 }
 
+// The TRV passes a ray makes, modelled on its software walk (KdWalk with the machine's stopping
+// rules: the closest hit so far for closest-hit rays, the first hit for any-hit rays) and
+// docs/sim.md's short stack: the hardware holds the top `size` entries of the walk's stack (a
+// push onto a full one drops the oldest); a pop that finds none held is a restart, which
+// re-descends from the root or from the push-down node (where the walk last descended with
+// nothing on its stack), one pass per ancestor of the popped entry's node below that one,
+// and then holds the top `size` entries of what is left. kFullStack holds every entry.
+struct WalkCost {
+  int nodes = 0, passes = 0, restarts = 0;
+};
+WalkCost model_walk(const KdTree& tree, const MachineRay& ray, StackRestart kind, std::uint32_t size) {
+  std::vector<std::uint32_t> depth(tree.nodes().size(), 0);  // children follow their parents
+  for (std::uint32_t i = 0; i < depth.size(); ++i)
+    if (!tree.nodes()[i].is_leaf()) depth[i + 1] = depth[tree.nodes()[i].above_child()] = depth[i] + 1;
+  WalkCost cost;
+  kd_detail::KdWalk walk;
+  if (!walk.start(tree, ray.ray)) return cost;
+  std::vector<std::uint32_t> stack;  // the walk's entries (their nodes), bottom first
+  std::deque<std::uint32_t> held;    // the hardware's short stack: the top of `stack`
+  std::uint32_t pushdown = 0;        // the push-down node's depth
+  // After next() or pop(): the entries the walk popped, the last of them the node it takes.
+  const auto popped = [&] {
+    if (static_cast<std::size_t>(walk.depth()) == stack.size()) return;
+    EXPECT_EQ(stack[static_cast<std::size_t>(walk.depth())], walk.node()) << "the model lost the walk's stack";
+    bool restart = false;
+    for (std::size_t k = static_cast<std::size_t>(walk.depth()); k < stack.size(); ++k) {
+      if (held.empty()) restart = true;
+      else held.pop_back();
+    }
+    stack.resize(static_cast<std::size_t>(walk.depth()));
+    if (!restart) return;
+    ++cost.restarts;
+    cost.passes += static_cast<int>(depth[walk.node()] - (kind == StackRestart::kRoot ? 0 : pushdown));
+    held.assign(stack.end() - static_cast<std::ptrdiff_t>(std::min<std::size_t>(size, stack.size())), stack.end());
+  };
+  kd_detail::ClosestHitState state(ray.ray);
+  const WatertightRay w(ray.ray);
+  while (walk.next(ray.kind == RayKind::kClosest ? state.frontier() : ray.ray.tmax)) {
+    popped();
+    ++cost.nodes, ++cost.passes;
+    const std::uint32_t node = walk.node();
+    const KdNode& n = tree.nodes()[node];
+    const int before = walk.depth();
+    const auto step = walk.step(n);
+    if (step == kd_detail::KdWalk::Step::kInner) {
+      if (walk.depth() > before) {  // the child not taken
+        stack.push_back(walk.node() == node + 1 ? n.above_child() : node + 1);
+        held.push_back(stack.back());
+        if (kind != StackRestart::kFullStack && held.size() > size) held.pop_front();
+      }
+      if (walk.depth() == 0) pushdown = depth[walk.node()];
+      continue;
+    }
+    if (step == kd_detail::KdWalk::Step::kLeaf) {
+      if (ray.kind == RayKind::kClosest) {
+        kd_detail::closest_hit_in_leaf(tree, ray.ray, w, node, state);
+      } else if (kd_detail::any_hit_in_leaf(tree, ray.ray, w, node)) {
+        break;
+      }
+    }
+    if (!walk.pop()) break;
+  }
+  return cost;
+}
+
+// One ray alone through a fresh machine.
+MachineResult run_one(const KdTree& tree, const TniConfig& cfg, const MachineRay& ray) {
+  MemorySystem memory(cfg.memory);
+  const SceneImage image(tree, cfg.ist.triangle_bytes, 0);
+  RepeatFeed feed(ray, 1);
+  TniMachine units(memory, cfg, tree, image, feed, false);
+  memory.engine().run([&] { return feed.results.size() == 1; });
+  EXPECT_EQ(feed.results.size(), 1u);
+  return feed.results.empty() ? MachineResult{} : feed.results[0];
+}
+
+// Rays into a random scene from above: closest-hit and, with tmax 1, any-hit ones.
+std::vector<MachineRay> rays_into(std::mt19937_64& rng, int count) {
+  std::uniform_real_distribution<float> u(-1.2f, 1.2f);
+  std::vector<MachineRay> rays(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    MachineRay& ray = rays[i];
+    ray.ray.org = {u(rng) * 3, u(rng) * 3, 3};
+    ray.ray.dir = Vec3f{u(rng), u(rng), 0} - ray.ray.org;
+    ray.ray.tmax = i % 2 ? 1.0f : std::numeric_limits<float>::infinity();
+    ray.kind = i % 2 ? RayKind::kAny : RayKind::kClosest;
+  }
+  return rays;
+}
+
 // A ray down a deeper tree: TRV passes equal the nodes its walk fetches, shadow and closest.
 TEST(TniUnits, OnePassPerNodeTheWalkVisits) {
   std::mt19937_64 rng(11);
   const Prepared p = prepare(testing::random_scene(rng));
   TniConfig cfg;
   cfg.trv.restart = StackRestart::kFullStack;  // no re-descents: passes = nodes
-  for (int i = 0; i < 40; ++i) {
-    MemorySystem memory(cfg.memory);
-    const SceneImage image(p.tree, cfg.ist.triangle_bytes, 0);
-    std::uniform_real_distribution<float> u(-1.2f, 1.2f);
-    MachineRay ray;
-    ray.ray.org = {u(rng) * 3, u(rng) * 3, 3};
-    ray.ray.dir = Vec3f{u(rng), u(rng), 0} - ray.ray.org;
-    ray.ray.tmax = i % 2 ? 1.0f : std::numeric_limits<float>::infinity();
-    ray.kind = i % 2 ? RayKind::kAny : RayKind::kClosest;
-    RepeatFeed feed(ray, 1);
-    TniMachine units(memory, cfg, p.tree, image, feed, false);
-    memory.engine().run([&] { return feed.results.size() == 1; });
-    // The software walk with the same stopping rule.
-    kd_detail::KdWalk walk;
-    int nodes = 0;
-    if (walk.start(p.tree, ray.ray)) {
-      kd_detail::ClosestHitState state(ray.ray);
-      const WatertightRay w(ray.ray);
-      bool blocked = false;
-      while (walk.next(ray.kind == RayKind::kClosest ? state.frontier() : ray.ray.tmax)) {
-        ++nodes;
-        const std::uint32_t node = walk.node();
-        const auto step = walk.step(p.tree.nodes()[node]);
-        if (step == kd_detail::KdWalk::Step::kInner) continue;
-        if (step == kd_detail::KdWalk::Step::kLeaf) {
-          if (ray.kind == RayKind::kClosest) {
-            kd_detail::closest_hit_in_leaf(p.tree, ray.ray, w, node, state);
-          } else if (kd_detail::any_hit_in_leaf(p.tree, ray.ray, w, node)) {
-            blocked = true;
-            break;
-          }
-        }
-        if (!walk.pop()) break;
+  const std::vector<MachineRay> rays = rays_into(rng, 40);
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const MachineResult r = run_one(p.tree, cfg, rays[i]);
+    const WalkCost walk = model_walk(p.tree, rays[i], StackRestart::kFullStack, 0);
+    EXPECT_EQ(static_cast<int>(r.trv_passes), walk.nodes) << "ray " << i;
+    EXPECT_EQ(walk.passes, walk.nodes);
+    EXPECT_EQ(r.restarts, 0u);
+  }
+}
+
+// Short stacks of 1-4 entries: each ray's restarts and TRV passes are the model's, for restarts
+// at the root and at the push-down node; restarts happen, and the push-down node saves passes.
+TEST(TniUnits, ShortStackRestartsCostTheReDescent) {
+  std::mt19937_64 rng(12);
+  Scene scene = testing::random_scene(rng);
+  while (scene.triangles.size() < 150) scene = testing::random_scene(rng);  // a tree deep enough to restart often
+  const Prepared p = prepare(std::move(scene));
+  const std::vector<MachineRay> rays = rays_into(rng, 60);
+  for (std::uint32_t size = 1; size <= 4; ++size) {
+    int passes[2] = {0, 0}, restarts[2] = {0, 0};
+    for (StackRestart kind : {StackRestart::kPushdown, StackRestart::kRoot}) {
+      TniConfig cfg;
+      cfg.trv.restart = kind;
+      cfg.trv.short_stack = size;
+      for (std::size_t i = 0; i < rays.size(); ++i) {
+        const MachineResult r = run_one(p.tree, cfg, rays[i]);
+        const WalkCost want = model_walk(p.tree, rays[i], kind, size);
+        EXPECT_EQ(static_cast<int>(r.restarts), want.restarts) << to_string(kind) << " stack " << size << " ray " << i;
+        EXPECT_EQ(static_cast<int>(r.trv_passes), want.passes) << to_string(kind) << " stack " << size << " ray " << i;
+        passes[kind == StackRestart::kRoot] += want.passes;
+        restarts[kind == StackRestart::kRoot] += want.restarts;
       }
-      (void)blocked;
     }
-    EXPECT_EQ(static_cast<int>(feed.results[0].trv_passes), nodes) << "ray " << i;
-    EXPECT_EQ(feed.results[0].restarts, 0u);
+    std::printf("  stack %u: %d restarts, %d passes (push-down) vs %d (root)\n", size, restarts[0], passes[0], passes[1]);
+    EXPECT_GT(restarts[0], 0) << "stack " << size;
+    EXPECT_EQ(restarts[0], restarts[1]) << "stack " << size;  // where it restarts does not change when
+    EXPECT_LT(passes[0], passes[1]) << "stack " << size << ": the push-down node saves no pass";
   }
 }
 
@@ -366,37 +458,54 @@ TEST(TniFrame, CullingCountsEqualTheRenderersAndLvbNeverTracesMore) {
   std::vector<std::string> specs = {"builtin:city"};
   const std::filesystem::path bunny = testing::scenes_root() / "stanford-bunny/bunny.aff";
   if (std::filesystem::exists(bunny)) specs.push_back(bunny.string());  // its floor culls a third of the tests
+  // Random soups: lights among the triangles, so culled tests behind the surface occur.
+  for (int i = 0; i < 4; ++i) specs.push_back("random " + std::to_string(i));
+  std::mt19937_64 rng(5);
+  std::uint64_t culled_behind = 0;  // culled tests of lights behind the surface (a ray each in exact mode)
   for (const std::string& spec : specs) {
-    Prepared p = prepare(spec);
+    Prepared p = spec.starts_with("random") ? prepare(testing::random_scene(rng)) : prepare(spec);
     TniConfig cfg = frame_config(40, 24);
     cfg.frame.skip_backfacing_lights = true;  // the renderer traces no ray for a light behind the surface
     p.scene.camera.width = 40, p.scene.camera.height = 24;
     const FrameResult off = run(p, cfg, LvbMode::kOff, false);
     std::uint64_t culled_all = 0;
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {
-      const FrameResult on = run(p, cfg, mode, false);
-      EXPECT_LE(on.shadow_rays, off.shadow_rays);
-      EXPECT_EQ(on.shadow_rays + on.leaf_only_rays + (mode == LvbMode::kPaper ? [&] {
-                  std::uint64_t c = 0;
-                  for (const LightCulling& l : on.lights) c += l.culled_facing;
-                  return c;
-                }() : 0), off.shadow_rays);
-      RenderOptions ro;
-      ro.max_depth = 0;
-      const LvbShadowPolicy policy(p.tree, p.bits, mode, false);
-      const RenderResult render = lvbrt::render(p.scene, p.tree, ro, policy);
-      const std::vector<LvbLightCounts> counts = policy.counts();
-      for (std::size_t l = 0; l < on.lights.size(); ++l) {
-        EXPECT_EQ(on.lights[l].culled_facing, counts[l].culled) << spec << " light " << l;
-        EXPECT_EQ(on.lights[l].tests, render.stats.lights[l].tests) << spec << " light " << l;
-        EXPECT_EQ(on.lights[l].facing_away, render.stats.lights[l].facing_away) << spec << " light " << l;
-        culled_all += on.lights[l].culled;
+      SCOPED_TRACE(spec + " " + to_string(mode));
+      // The paper's convention (a ray for every light, behind the surface too) only for exact
+      // mode, where every test is a ray: shadow + leaf-only rays = every test.
+      for (bool skip : {true, false}) {
+        if (!skip && mode == LvbMode::kPaper) continue;
+        cfg.frame.skip_backfacing_lights = skip;
+        const FrameResult on = run(p, cfg, mode, false);
+        std::uint64_t culled = 0, culled_facing = 0, tests = 0;
+        for (const LightCulling& l : on.lights) culled += l.culled, culled_facing += l.culled_facing, tests += l.tests;
+        EXPECT_LE(on.shadow_rays, skip ? off.shadow_rays : tests);
+        EXPECT_EQ(on.shadow_rays + on.leaf_only_rays + (mode == LvbMode::kPaper ? culled_facing : 0),
+                  skip ? off.shadow_rays : tests);
+        if (skip) {
+          EXPECT_EQ(culled, culled_facing) << "a light behind the surface was tested";
+        } else {
+          culled_behind += culled - culled_facing;
+        }
+        // The renderer's own counts: culled_facing is what it culls, whichever convention.
+        RenderOptions ro;
+        ro.max_depth = 0;
+        const LvbShadowPolicy policy(p.tree, p.bits, mode, false);
+        const RenderResult render = lvbrt::render(p.scene, p.tree, ro, policy);
+        const std::vector<LvbLightCounts> counts = policy.counts();
+        for (std::size_t l = 0; l < on.lights.size(); ++l) {
+          EXPECT_EQ(on.lights[l].culled_facing, counts[l].culled) << "skip " << skip << " light " << l;
+          EXPECT_EQ(on.lights[l].tests, render.stats.lights[l].tests) << "skip " << skip << " light " << l;
+          EXPECT_EQ(on.lights[l].facing_away, render.stats.lights[l].facing_away) << "skip " << skip << " light " << l;
+        }
+        culled_all += culled;
       }
     }
     if (spec != "builtin:city") {
       EXPECT_GT(culled_all, 0u) << spec;
     }
   }
+  EXPECT_GT(culled_behind, 0u) << "no culled test behind the surface: culled_facing's rule checked nothing";
 }
 
 }  // namespace
