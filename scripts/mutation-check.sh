@@ -61,9 +61,23 @@ for p in "${patches[@]}"; do [ -f "$p" ] || { echo "no such mutant: $(basename "
 
 generator=()
 if command -v ninja >/dev/null 2>&1 && [ ! -f "$build/Makefile" ]; then generator=(-G Ninja); fi
-cmake -S "$src" -B "$build" "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DLVBRT_BUILD_BENCH=OFF >/dev/null
+# With ccache (optional, Debian package ccache) the rebuild after a revert is a cache hit, which
+# halves the run time: every mutant's objects are otherwise compiled twice.
+launcher=()
+if command -v ccache >/dev/null 2>&1; then
+  export CCACHE_DIR=${CCACHE_DIR:-$scratch/ccache}
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S "$src" -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Release -DLVBRT_BUILD_BENCH=OFF >/dev/null
 
 label_regex() { printf '^(%s)$' "$(echo "$1" | tr ' ' '|')"; }
+# The targets a mutant's labels need: each label's test binary (tests/CMakeLists.txt names them
+# lvbrt_<label>_tests) and the CLI the tests run; the rest of the tree is not rebuilt for it.
+build_targets() {  # labels -> 0 when they build
+  local targets=(lvbrt_cli) l
+  for l in $1; do targets+=("lvbrt_${l}_tests"); done
+  cmake --build "$build" --parallel "$jobs" --target "${targets[@]}" >"$scratch/build.log" 2>&1
+}
 # A mutant's run stops at its first failing test; LVBRT_MUTATION_ALL=1 runs the labels to the
 # end and names every test that fails (slower: the full labels for every mutant).
 stop=(--stop-on-failure)
@@ -96,7 +110,7 @@ for p in "${patches[@]}"; do
   fi
   patch -s -p1 --forward -d "$src" <"$p"
   applied=$p
-  if ! cmake --build "$build" --parallel "$jobs" >"$scratch/build.log" 2>&1; then
+  if ! build_targets "$labels"; then
     result="DOES NOT BUILD (see $scratch/build.log)"
     broken=$((broken + 1))
   elif run_labels "$labels"; then
