@@ -150,6 +150,50 @@ TEST(KdTreeDegenerate, StackedPlanesAxisAlignedBoxesAndSplitPlaneTriangles) {
   expect_matches_brute_force(tris, rays);
 }
 
+// Coincident triangles: each of a soup's triangles three times, far apart in the index order,
+// with their corners in different orders (one copy wound the other way). A ray that hits one
+// hits all three at the same exact t: a tie, which the closest-hit rule (ClosestHitState)
+// gives to the lowest index, whichever copy's float t comes out smallest; single rays and
+// batches alike.
+TEST(KdTreeDegenerate, CoincidentTrianglesGoToTheLowestIndex) {
+  const auto soup = random_soup(400, 21);
+  const std::size_t n = soup.size();
+  std::vector<TriangleVertices> tris(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const TriangleVertices& s = soup[i];
+    const TriangleVertices turns[3] = {s, {s.b, s.c, s.a}, {s.c, s.a, s.b}};
+    tris[i] = turns[i % 3];
+    tris[2 * n - 1 - i] = turns[(i + 1) % 3];
+    const TriangleVertices& w = turns[(i + 2) % 3];
+    tris[2 * n + i] = {w.a, w.c, w.b};
+  }
+  const std::vector<Ray> rays = random_rays(4000 / kRayScale, 22);
+  const KdTree tree = KdTree::build(tris);
+  std::vector<RayHit> batch(rays.size());
+  tree.intersect(rays, batch);
+  std::size_t hits = 0, float_t_differ = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    SCOPED_TRACE("ray " + std::to_string(i));
+    const RayHit got = tree.intersect(rays[i]);
+    expect_exact_closest(tris, rays[i], got);
+    ASSERT_EQ(batch[i].triangle, got.triangle);
+    if (!got.hit()) continue;
+    ++hits;
+    ASSERT_LT(got.triangle, n) << "a tie given to a higher copy";
+    // How often the copies' float t differ: the ties the double refinement has to settle.
+    const WatertightRay w(rays[i]);
+    TriangleHit h[3];
+    const std::uint32_t copies[3] = {got.triangle, static_cast<std::uint32_t>(2 * n - 1 - got.triangle),
+                                     static_cast<std::uint32_t>(2 * n + got.triangle)};
+    bool all = true;
+    for (int k = 0; k < 3; ++k) all = all && intersect_watertight(w, tris[copies[k]], rays[i].tmin, rays[i].tmax, h[k]);
+    float_t_differ += all && (h[0].t != h[1].t || h[0].t != h[2].t);
+  }
+  std::printf("  %zu hits, %zu with the copies' float t differing\n", hits, float_t_differ);
+  EXPECT_GT(hits, rays.size() / 10);
+  EXPECT_GT(float_t_differ, hits / 10) << "the copies should round differently";
+}
+
 TEST(KdTreeInvariants, LeavesTileTheRootAndReferenceEveryOverlappingTriangle) {
   const auto tris = random_soup(800, 21, 0.3f);
   const KdTree tree = KdTree::build(tris);
