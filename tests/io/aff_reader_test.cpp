@@ -221,6 +221,18 @@ TEST(AffCommands, NffMaterialMapping) {
   EXPECT_FLOAT_EQ(m.ior, 1.5f);
 }
 
+// aff-format.md §3.4: `fm ar ag ab dr dg db sr sg sb shine T ior`, every field distinct.
+TEST(AffCommands, FmFieldsInTheFormatsOrder) {
+  const SceneDescription d = parse("fm 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 20 0.85 1.55\np 3 0 0 0 1 0 0 0 1 0\n");
+  const Material& m = d.materials[d.meshes[0].material];
+  EXPECT_EQ(m.ambient, (Rgb{0.1f, 0.2f, 0.3f}));
+  EXPECT_EQ(m.diffuse, (Rgb{0.4f, 0.5f, 0.6f}));
+  EXPECT_EQ(m.specular, (Rgb{0.7f, 0.8f, 0.9f}));
+  EXPECT_FLOAT_EQ(m.shininess, 20);
+  EXPECT_FLOAT_EQ(m.transmittance, 0.85f);
+  EXPECT_FLOAT_EQ(m.ior, 1.55f);
+}
+
 TEST(AffCommands, TransmittanceWithoutIorWarnsAndUsesOne) {
   Diagnostics diag;
   const SceneDescription d = parse("fm 0 0 0 1 1 1 0 0 0 1 0.5 0\np 3 0 0 0 1 0 0 0 1 0\n", &diag);
