@@ -3,7 +3,8 @@
 # scratch copy of the working tree, rebuilds it (Release) and runs the CTest labels the patch
 # names; a mutant is killed when a test fails. Prints one line per mutant and exits 1 when
 # any survives (or does not build, or a patch no longer applies). Run by hand or nightly,
-# not in .ci/run: see docs/DECISIONS.md "Tests" for its run time.
+# not in .ci/run: 23 mutants take 32.5 min on 2 cores from a cold scratch folder, 8.3 min
+# once it is built and ccache is warm (docs/DECISIONS.md "Tests").
 #
 # Usage: scripts/mutation-check.sh [NAME ...]     (default: every patch; NAME without .patch)
 # Environment: LVBRT_MUTATION_DIR  scratch folder (default ${TMPDIR:-/tmp}/lvbrt-mutation-<id>);
@@ -18,6 +19,9 @@
 # Each patch starts with "Mutant: what it breaks" and "Labels: ctest labels" lines, then a
 # unified diff against the repository root (patch -p1).
 set -euo pipefail
+# The whole script is one compound command, read before it runs: editing this file during a run
+# (it lives in the tree it checks) cannot change the run.
+{
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 jobs=${JOBS:-$(nproc)}
 id=$(printf '%s' "$root" | cksum | cut -d' ' -f1)
@@ -130,3 +134,5 @@ done
 cmake --build "$build" --parallel "$jobs" >"$scratch/build.log" 2>&1 || true
 echo "== ${#patches[@]} mutants: $killed killed, $survived survived, $broken broken; $(($(date +%s) - start)) s in all"
 [ "$survived" -eq 0 ] && [ "$broken" -eq 0 ]
+exit
+}
