@@ -3,7 +3,8 @@
 configure_file(base/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/lvbrt/base/version.h @ONLY)
 
 lvbrt_add_module(base
-  SOURCES base/diagnostics.cpp base/error.cpp base/file_bytes.cpp
+  SOURCES base/diagnostics.cpp base/error.cpp base/file_bytes.cpp base/host_memory.cpp base/output_file.cpp
+          base/parse_number.cpp
   LIBS PUBLIC TBB::tbb)
 target_include_directories(lvbrt_base PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 

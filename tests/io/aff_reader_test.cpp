@@ -153,6 +153,18 @@ TEST(AffBadInput, InMemoryErrorsCarryTheLine) {
 
 // --- Lexical rules ----------------------------------------------------------------------------
 
+TEST(AffBadInput, BinaryJunkIsQuotedWithItsBytesEscaped) {
+  Diagnostics diag;
+  LoadOptions options;
+  options.allow_includes = false;
+  try {
+    read_aff_text(std::string("\x7f" "ELF\x02\x01\x01\x00 \xff", 10), "junk.aff", options, diag);
+    FAIL() << "junk loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "junk.aff:1: unknown command '\\x7fELF\\x02\\x01\\x01\\x00'");
+  }
+}
+
 TEST(AffLexing, CommentsAnywhereCrlfAndBracesSplitOff) {
   Diagnostics diag;
   const SceneDescription d = parse(

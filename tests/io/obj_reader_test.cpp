@@ -1,6 +1,11 @@
 #include "lvbrt/io/obj_reader.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "lvbrt/io/scene_loader.h"
 #include "lvbrt/scene/scene.h"
@@ -43,6 +48,127 @@ TEST(ObjReader, MaterialsTexturesAndFanTriangulation) {
 TEST(ObjReader, MissingFileIsAnInputError) {
   Diagnostics diag;
   EXPECT_THROW(load_scene("/no/such/file.obj", {}, diag), InputError);
+}
+
+// --- Malformed input: every error names the file and the statement's line. ----------------
+
+struct BadObj {
+  const char* file;
+  int line;
+  const char* message;
+};
+
+const BadObj kBadObjs[] = {
+    {"obj_nan.obj", 3, "non-finite number 'nan'"},
+    {"obj_inf.obj", 3, "non-finite number 'inf'"},
+    {"obj_bad_number.obj", 2, "expected a number, found 'x'"},
+    {"obj_too_few_coordinates.obj", 1, "'v': expected x y z [w] [r g b], found 2 values"},
+    {"obj_index_out_of_range.obj", 5, "'f': vertex index 4 out of range (3 defined so far)"},
+    {"obj_relative_out_of_range.obj", 4, "'f': vertex index -4 out of range (3 defined so far)"},
+    {"obj_zero_index.obj", 4, "'f': vertex index 0 (OBJ indices start at 1)"},
+    {"obj_normal_index_out_of_range.obj", 5, "'f': normal index 2 out of range (1 defined so far)"},
+    {"obj_bad_corner.obj", 4, "'f': bad vertex '1/1/1/1' (expected v, v/vt, v//vn or v/vt/vn)"},
+    {"obj_two_vertex_face.obj", 3, "'f': a face needs at least 3 vertices, found 2"},
+    {"obj_unknown_statement.obj", 4, "unknown statement 'frobnicate'"},
+};
+
+TEST(ObjBadInput, EveryCorpusFileGivesItsExactMessageAndLine) {
+  for (const BadObj& c : kBadObjs) {
+    SCOPED_TRACE(c.file);
+    const std::string path = testing::test_data(std::string("bad/") + c.file).string();
+    Diagnostics diag;
+    try {
+      load_scene(path, {}, diag);
+      FAIL() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.loc().file, path);
+      EXPECT_EQ(e.loc().line, c.line);
+      EXPECT_EQ(e.message(), c.message);
+    }
+  }
+}
+
+TEST(ObjBadInput, BinaryJunkIsAnErrorWithItsBytesEscaped) {
+  Diagnostics diag;
+  LoadOptions options;
+  const std::string junk("\x7f" "ELF\x02\x01\x01\x00\x00\n\xff\xfe", 12);
+  SceneDescription scene;
+  try {
+    parse_obj(junk, "junk.obj", ".", options, scene, diag);
+    FAIL() << "junk loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "junk.obj:1: unknown statement '\\x7fELF\\x02\\x01\\x01\\x00\\x00'");
+  }
+}
+
+TEST(ObjBadInput, OnlyRegularFilesAreRead) {
+  // /dev/zero used to be read until memory ran out, a FIFO blocked, a directory read as empty.
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("lvbrt_obj_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "d.obj");
+  std::filesystem::create_symlink("/dev/zero", dir / "zero.obj");
+  ASSERT_EQ(::mkfifo((dir / "pipe.obj").c_str(), 0600), 0);
+  for (const char* name : {"d.obj", "zero.obj", "pipe.obj"}) {
+    SCOPED_TRACE(name);
+    Diagnostics diag;
+    const std::string path = (dir / name).string();
+    try {
+      load_scene(path, {}, diag);
+      FAIL() << "loaded";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.loc().file, path);
+      EXPECT_EQ(e.message(), name == std::string("d.obj") ? "is a directory" : "not a regular file");
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ObjReader, AFileWithoutFacesWarns) {
+  for (const std::string text : {"", "# nothing\n", "v 0 0 0\nv 1 0 0\n"}) {
+    Diagnostics diag;
+    SceneDescription scene;
+    parse_obj(text, "empty.obj", ".", {}, scene, diag);
+    EXPECT_TRUE(scene.meshes.empty());
+    EXPECT_EQ(diag.count("obj-no-faces"), 1u) << text;
+  }
+}
+
+TEST(ObjReader, RelativeIndicesContinuedLinesAndCrlf) {
+  Diagnostics diag;
+  const SceneDescription d = load_scene(testing::test_data("good/obj/relative_indices.obj").string(), {}, diag);
+  ASSERT_EQ(d.meshes.size(), 1u);
+  const MeshSource& m = d.meshes[0];
+  ASSERT_EQ(m.triangles.size(), 2u);
+  EXPECT_EQ(m.positions[m.triangles[1].v[2]], (Vec3d{0, 1, 0}));
+  EXPECT_EQ(m.loc.line, 7);  // its first face
+  EXPECT_TRUE(diag.empty());
+}
+
+TEST(ObjReader, EachMeshHoldsOnlyTheVerticesItUses) {
+  const std::string text =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nv 6 5 5\nv 5 6 5\nvn 0 0 0\n"
+      "g a\nf 1 2 3\ng b\nf 4//1 5//1 6//1\n";
+  Diagnostics diag;
+  SceneDescription scene;
+  parse_obj(text, "two.obj", ".", {}, scene, diag);
+  ASSERT_EQ(scene.meshes.size(), 2u);
+  EXPECT_EQ(scene.meshes[0].positions, (std::vector<Vec3d>{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}));
+  EXPECT_EQ(scene.meshes[1].positions, (std::vector<Vec3d>{{5, 5, 5}, {6, 5, 5}, {5, 6, 5}}));
+  // A zero normal is warned about, and its triangles fall back to the geometric normal.
+  EXPECT_EQ(diag.count("zero-normal"), 1u);
+  EXPECT_EQ(scene.meshes[1].triangles[0].n[0], kNoIndex);
+}
+
+TEST(ObjReader, MissingLibrariesAndMaterialsWarn) {
+  const std::string text = "mtllib nowhere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n";
+  Diagnostics diag;
+  SceneDescription scene;
+  parse_obj(text, "m.obj", testing::test_data("good/obj"), {}, scene, diag);
+  EXPECT_EQ(diag.count("missing-mtl:nowhere.mtl"), 1u);
+  EXPECT_EQ(diag.count("obj-unknown-material"), 1u);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  EXPECT_EQ(scene.materials[scene.meshes[0].material], Material{});
 }
 
 TEST(SceneLoader, CommandLineLightsReplaceTheDefaultRig) {

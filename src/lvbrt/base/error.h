@@ -2,8 +2,10 @@
 // Errors caused by bad user input (scene files, options, paths). The CLI prints what()
 // as one line and exits with status 2; everything else is a bug.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace lvbrt {
 
@@ -29,5 +31,10 @@ class InputError : public std::runtime_error {
   FileLoc loc_;
   std::string message_;
 };
+
+/// `text` in single quotes for a one-line message: bytes outside printable ASCII (control
+/// characters, binary junk, UTF-8) are written as \xNN, and text longer than `max_chars` is
+/// cut with "...", so a message never carries raw bytes from an input file.
+std::string quoted(std::string_view text, std::size_t max_chars = 80);
 
 }  // namespace lvbrt

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <system_error>
 
+#include "lvbrt/base/host_memory.h"
+
 namespace lvbrt {
 
 namespace {
@@ -32,6 +34,10 @@ std::string read_file_bytes(const std::filesystem::path& path, const FileLoc& re
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
   if (size < 0) fail(path, referenced_from, "cannot determine size");
+  // Read whole, so a file larger than the memory left would end in the OOM killer.
+  if (const auto available = available_memory_bytes(); available && static_cast<std::uint64_t>(size) > *available)
+    fail(path, referenced_from, "the file is " + memory_text(static_cast<std::uint64_t>(size)) + ", more than the " +
+                                    memory_text(*available) + " of memory available");
   bytes.resize(static_cast<std::size_t>(size));
   in.seekg(0, std::ios::beg);
   in.read(bytes.data(), size);

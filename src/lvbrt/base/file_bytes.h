@@ -14,7 +14,8 @@ namespace lvbrt {
 void require_regular_file(const std::filesystem::path& path, const FileLoc& referenced_from = {});
 
 /// Reads a whole regular file as bytes. Throws InputError naming `path` (at `referenced_from`
-/// when given, e.g. the include line) if it is missing, not a regular file or unreadable.
+/// when given, e.g. the include line) if it is missing, not a regular file, larger than the
+/// memory available (base/host_memory.h) or unreadable.
 std::string read_file_bytes(const std::filesystem::path& path, const FileLoc& referenced_from = {});
 
 }  // namespace lvbrt

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lvbrt/base/file_bytes.h"
+#include "lvbrt/base/parse_number.h"
 
 namespace lvbrt {
 namespace {
@@ -70,13 +71,8 @@ struct Header {
   int end_line = 0;
 };
 
-// Tokens may hold any byte; keep messages short, printable and on one line.
-std::string quote(std::string_view s) {
-  std::string out = "'";
-  for (char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
-  if (s.size() > 40) out += "...";
-  return out + "'";
-}
+// Tokens may hold any byte; messages show at most 40 of them, escaped (base/error.h).
+std::string quote(std::string_view s) { return quoted(s, 40); }
 
 std::string number_text(double d) {
   std::array<char, 32> buf{};
@@ -341,12 +337,13 @@ class AsciiSource : public Cursor {
   }
   double parse(const char* first, const char* last) const {
     const std::string_view token(first, static_cast<std::size_t>(last - first));
-    if (*first == '+' && last - first > 1 && first[1] != '+' && first[1] != '-') ++first;
     double value = 0;
-    const auto res = std::from_chars(first, last, value);
-    if (res.ptr != last || res.ec == std::errc::invalid_argument) fail("bad number " + quote(token));
-    if (res.ec == std::errc::result_out_of_range) fail("number out of range " + quote(token));
-    if (!std::isfinite(value)) fail("non-finite value " + quote(token));
+    switch (parse_double(token, value)) {
+      case NumberStatus::kOk: break;
+      case NumberStatus::kNotANumber: fail("bad number " + quote(token));
+      case NumberStatus::kOutOfRange: fail("number out of range " + quote(token));
+      case NumberStatus::kNonFinite: fail("non-finite value " + quote(token));
+    }
     return value;
   }
 
