@@ -24,12 +24,12 @@ TEST(ParseDouble, AcceptsDecimalNumbersOnly) {
     EXPECT_EQ(parse_double(inf, v), NumberStatus::kNonFinite) << inf;
 }
 
-TEST(Quoted, EscapesBytesOutsidePrintableAscii) {
-  EXPECT_EQ(quoted("sphere"), "'sphere'");
-  EXPECT_EQ(quoted(std::string_view("\x7f" "ELF\x02\x01\x00", 7)), "'\\x7fELF\\x02\\x01\\x00'");
-  EXPECT_EQ(quoted("caf\xc3\xa9"), "'caf\\xc3\\xa9'");
-  EXPECT_EQ(quoted("a\nb\tc"), "'a\\x0ab\\x09c'");
-  EXPECT_EQ(quoted(std::string(100, 'x'), 5), "'xxxxx...'");
+TEST(QuoteText, EscapesBytesOutsidePrintableAscii) {
+  EXPECT_EQ(quote_text("sphere"), "'sphere'");
+  EXPECT_EQ(quote_text(std::string_view("\x7f" "ELF\x02\x01\x00", 7)), "'\\x7fELF\\x02\\x01\\x00'");
+  EXPECT_EQ(quote_text("caf\xc3\xa9"), "'caf\\xc3\\xa9'");
+  EXPECT_EQ(quote_text("a\nb\tc"), "'a\\x0ab\\x09c'");
+  EXPECT_EQ(quote_text(std::string(100, 'x'), 5), "'xxxxx...'");
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ InputError::InputError(FileLoc loc, const std::string& message)
 InputError::InputError(const std::string& message)
     : std::runtime_error(message), message_(message) {}
 
-std::string quoted(std::string_view text, std::size_t max_chars) {
+std::string quote_text(std::string_view text, std::size_t max_chars) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out = "'";
   for (const char c : text.substr(0, max_chars)) {

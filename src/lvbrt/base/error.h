@@ -35,6 +35,6 @@ class InputError : public std::runtime_error {
 /// `text` in single quotes for a one-line message: bytes outside printable ASCII (control
 /// characters, binary junk, UTF-8) are written as \xNN, and text longer than `max_chars` is
 /// cut with "...", so a message never carries raw bytes from an input file.
-std::string quoted(std::string_view text, std::size_t max_chars = 80);
+std::string quote_text(std::string_view text, std::size_t max_chars = 80);
 
 }  // namespace lvbrt

@@ -17,7 +17,7 @@ int AffCursor::line() const {
 }
 
 const AffToken& AffCursor::next(std::string_view context) {
-  if (done()) fail("unexpected end of file in " + quoted(context));
+  if (done()) fail("unexpected end of file in " + quote_text(context));
   return file_.tokens[pos_++];
 }
 
@@ -27,9 +27,9 @@ double AffCursor::number(std::string_view context, std::string_view what) {
   switch (parse_double(t.text, value)) {
     case NumberStatus::kOk: break;
     case NumberStatus::kNotANumber:
-      fail_at(t, quoted(context) + ": expected a number (" + std::string(what) + "), found " + quoted(t.text));
-    case NumberStatus::kOutOfRange: fail_at(t, quoted(context) + ": number out of range " + quoted(t.text));
-    case NumberStatus::kNonFinite: fail_at(t, quoted(context) + ": non-finite number " + quoted(t.text));
+      fail_at(t, quote_text(context) + ": expected a number (" + std::string(what) + "), found " + quote_text(t.text));
+    case NumberStatus::kOutOfRange: fail_at(t, quote_text(context) + ": number out of range " + quote_text(t.text));
+    case NumberStatus::kNonFinite: fail_at(t, quote_text(context) + ": non-finite number " + quote_text(t.text));
   }
   return value;
 }
@@ -41,17 +41,17 @@ long AffCursor::integer(std::string_view context, std::string_view what) {
   long value = 0;
   const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
   if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
-    fail_at(t, quoted(context) + ": expected an integer (" + std::string(what) + "), found " +
-                   quoted(t.text));
+    fail_at(t, quote_text(context) + ": expected an integer (" + std::string(what) + "), found " +
+                   quote_text(t.text));
   return value;
 }
 
 std::size_t AffCursor::count(std::string_view context, std::string_view what, std::size_t per_item) {
   const AffToken& t = peek_or_fail(context);
   const long value = integer(context, what);
-  if (value < 0) fail_at(t, quoted(context) + ": negative " + std::string(what) + " " + std::to_string(value));
+  if (value < 0) fail_at(t, quote_text(context) + ": negative " + std::string(what) + " " + std::to_string(value));
   if (static_cast<unsigned long>(value) > remaining() / per_item)
-    fail("unexpected end of file in " + quoted(context) + " (" + std::string(what) + " " +
+    fail("unexpected end of file in " + quote_text(context) + " (" + std::string(what) + " " +
          std::to_string(value) + " exceeds the data that follows)");
   return static_cast<std::size_t>(value);
 }
@@ -66,12 +66,12 @@ Vec3d AffCursor::vec3(std::string_view context, std::string_view what) {
 void AffCursor::keyword(std::string_view context, std::string_view expected) {
   const AffToken& t = next(context);
   if (t.text != expected)
-    fail_at(t, quoted(context) + ": expected " + quoted(expected) + ", found " +
-                   quoted(t.text));
+    fail_at(t, quote_text(context) + ": expected " + quote_text(expected) + ", found " +
+                   quote_text(t.text));
 }
 
 const AffToken& AffCursor::peek_or_fail(std::string_view context) const {
-  if (done()) fail("unexpected end of file in " + quoted(context));
+  if (done()) fail("unexpected end of file in " + quote_text(context));
   return peek();
 }
 

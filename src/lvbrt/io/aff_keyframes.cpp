@@ -12,7 +12,7 @@ std::vector<Key> read_keys(AffCursor& cur, Diagnostics& diag, const std::string&
   const FileLoc loc = cur.loc();
   const std::size_t n = cur.count(context, std::string(channel) + " key count", per_key);
   if (n < min_keys)
-    throw InputError(loc, quoted(context) + ": " + quoted(channel) + " needs at least " +
+    throw InputError(loc, quote_text(context) + ": " + quote_text(channel) + " needs at least " +
                               std::to_string(min_keys) + " keys, got " + std::to_string(n));
   std::vector<Key> keys(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -42,7 +42,7 @@ Animation read_keyframe_channels(AffCursor& cur, const std::string& name, const 
     const AffToken& t = cur.next(ctx);
     const std::string_view type = t.text;
     const auto once = [&](bool seen) {
-      if (seen) cur.fail_at(t, quoted(ctx) + ": " + quoted(type) + " given twice");
+      if (seen) cur.fail_at(t, quote_text(ctx) + ": " + quote_text(type) + " given twice");
     };
     if (type == "}") break;
     if (type == "transl" || type == "scale") {
@@ -62,7 +62,7 @@ Animation read_keyframe_channels(AffCursor& cur, const std::string& name, const 
         tcb(k.tcb);
         const double len = length(k.axis);
         if (len == 0 && k.angle_deg != 0)
-          throw InputError(key_loc, quoted(ctx) + ": zero rotation axis with a non-zero angle");
+          throw InputError(key_loc, quote_text(ctx) + ": zero rotation axis with a non-zero angle");
         if (len != 0 && std::abs(len - 1) > 1e-6)
           diag.warn("non-unit-axis", key_loc, "rotation axes not of unit length: normalized");
       });
@@ -74,11 +74,11 @@ Animation read_keyframe_channels(AffCursor& cur, const std::string& name, const 
         const AffToken& f = cur.peek();
         const long flag = cur.integer(ctx, "visibility flag");
         if (flag != 0 && flag != 1)
-          cur.fail_at(f, quoted(ctx) + ": visibility flag must be 0 or 1, found " + std::to_string(flag));
+          cur.fail_at(f, quote_text(ctx) + ": visibility flag must be 0 or 1, found " + std::to_string(flag));
         k.visible = flag == 1;
       });
     } else {
-      cur.fail_at(t, quoted(ctx) + ": unknown key type " + quoted(type) +
+      cur.fail_at(t, quote_text(ctx) + ": unknown key type " + quote_text(type) +
                          " (expected transl, rot, scale or visibility)");
     }
   }

@@ -109,9 +109,9 @@ class AffReader {
     }
     if (c == "{") cur.fail_at(t, "'{' must follow 'x', 'xs' or 'k'");
     if (looks_numeric(c))
-      cur.fail_at(t, "expected a command, found number " + quoted(c) +
+      cur.fail_at(t, "expected a command, found number " + quote_text(c) +
                          " (too many values for the previous command?)");
-    cur.fail_at(t, "unknown command " + quoted(c));
+    cur.fail_at(t, "unknown command " + quote_text(c));
   }
 
   void view(AffCursor& cur, const FileLoc& loc) {
@@ -155,7 +155,7 @@ class AffReader {
     Vec3d color{1, 1, 1};
     while (numbers < 3 && cur.next_is_number()) color[numbers++] = cur.number(cmd, "light colour");
     if (numbers != 0 && numbers != 3)
-      cur.fail(quoted(cmd) + ": a light colour needs 3 numbers, found " +
+      cur.fail(quote_text(cmd) + ": a light colour needs 3 numbers, found " +
                std::to_string(numbers));
     src.light.color = rgb_of(color);
     if (!node_stack_.empty())
@@ -279,7 +279,7 @@ class AffReader {
     const std::string_view cmd = with_normals ? "pp" : "p";
     const std::size_t n = cur.count(cmd, "vertex count", with_normals ? 6 : 3);
     if (n < 3)
-      throw InputError(loc, quoted(cmd) + ": a polygon needs at least 3 vertices, got " +
+      throw InputError(loc, quote_text(cmd) + ": a polygon needs at least 3 vertices, got " +
                                 std::to_string(n));
     std::vector<Vec3d> vertices(n), normals(with_normals ? n : 0);
     for (std::size_t k = 0; k < n; ++k) {
@@ -287,7 +287,7 @@ class AffReader {
       if (with_normals) normals[k] = checked_normal(cur.vec3(cmd, "normal"), loc);
     }
     if (length(cross(vertices[1] - vertices[0], vertices[2] - vertices[0])) == 0)
-      throw InputError(loc, quoted(cmd) + ": the first two edges are collinear");
+      throw InputError(loc, quote_text(cmd) + ": the first two edges are collinear");
     MeshSource& m = polygon_mesh(loc, kNoIndex);
     const std::uint32_t base = static_cast<std::uint32_t>(m.positions.size());
     const std::uint32_t nbase = static_cast<std::uint32_t>(m.normals.size());
@@ -423,14 +423,14 @@ class AffReader {
       try {
         scene_.textures.push_back(std::make_shared<const Texture>(read_texture(p, name)));
       } catch (const InputError& e) {
-        throw InputError(loc, "texture " + quoted(name, 1024) + ": " + e.what());
+        throw InputError(loc, "texture " + quote_text(name, 1024) + ": " + e.what());
       }
       index = static_cast<std::uint32_t>(scene_.textures.size() - 1);
       break;
     }
     if (index == kNoIndex)
       diag_.warn("missing-texture:" + name, loc,
-                 "texture " + quoted(name, 1024) + " not found: surfaces using it are untextured");
+                 "texture " + quote_text(name, 1024) + " not found: surfaces using it are untextured");
     textures_by_name_.emplace(name, index);
     return index;
   }
@@ -439,7 +439,7 @@ class AffReader {
     const long level = cur.integer("i", "detail level");
     const std::string name(cur.next("i").text);
     if (level > detail_) return;
-    if (!options_.allow_includes) throw InputError(loc, "includes are disabled (" + quoted(name, 1024) + ")");
+    if (!options_.allow_includes) throw InputError(loc, "includes are disabled (" + quote_text(name, 1024) + ")");
     // Names resolve against the top-level file's folder (the reference's rule); the including
     // file's folder is the fallback for trees that are not flat.
     fs::path path = top_dir_ / name;
@@ -462,7 +462,7 @@ class AffReader {
       try {
         bytes = read_file_bytes(path);
       } catch (const InputError& e) {
-        throw InputError(loc, "cannot read include " + quoted(name, 1024) + ": " + e.message());
+        throw InputError(loc, "cannot read include " + quote_text(name, 1024) + ": " + e.message());
       }
       it = cache_.emplace(key, tokenize_aff(path.string(), std::move(bytes))).first;
       ++scene_.stats.files_read;
@@ -474,7 +474,7 @@ class AffReader {
   void open_block(AffCursor& cur, std::string_view cmd, Block::Kind kind, const FileLoc& loc) {
     const AffToken& t = cur.next(cmd);
     if (t.text != "{")
-      cur.fail_at(t, quoted(cmd) + ": expected '{', found " + quoted(t.text));
+      cur.fail_at(t, quote_text(cmd) + ": expected '{', found " + quote_text(t.text));
     blocks_.push_back(Block{kind, loc});
   }
 
@@ -514,7 +514,7 @@ class AffReader {
     Animation anim = read_keyframe_channels(cur, name, loc, diag_);
     blocks_.pop_back();
     if (auto it = animation_index_.find(anim.name); it != animation_index_.end()) {
-      diag_.warn("k-redefined", loc, "keyframes for " + quoted(anim.name, 1024) + " defined again: the last definition wins");
+      diag_.warn("k-redefined", loc, "keyframes for " + quote_text(anim.name, 1024) + " defined again: the last definition wins");
       scene_.animations[it->second] = std::move(anim);
     } else {
       animation_index_.emplace(anim.name, static_cast<std::uint32_t>(scene_.animations.size()));
@@ -541,7 +541,7 @@ class AffReader {
       if (node.animation_name.empty()) continue;
       node.animation = scene_.find_animation(node.animation_name);
       if (node.animation == kNoIndex)
-        diag_.warn("x-without-k", node.loc, "animated block " + quoted(node.animation_name, 1024) + " has no keyframes: identity");
+        diag_.warn("x-without-k", node.loc, "animated block " + quote_text(node.animation_name, 1024) + " has no keyframes: identity");
       else
         used[node.animation] = true;
     }
@@ -555,7 +555,7 @@ class AffReader {
     for (std::size_t i = 0; i < used.size(); ++i)
       if (!used[i])
         diag_.warn("k-without-x", scene_.animations[i].loc,
-                   "keyframes for " + quoted(scene_.animations[i].name, 1024) + " are not used by any block");
+                   "keyframes for " + quote_text(scene_.animations[i].name, 1024) + " are not used by any block");
     if (scene_.materials.empty()) scene_.materials.push_back(Material{});
   }
 

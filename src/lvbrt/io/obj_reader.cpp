@@ -68,7 +68,7 @@ std::uint32_t load_texture(const std::string& name, const std::vector<fs::path>&
     return static_cast<std::uint32_t>(scene.textures.size() - 1);
   }
   diagnostics.warn("missing-texture:" + name, loc,
-                   "texture " + quoted(name, 1024) + " not found: surfaces using it are untextured");
+                   "texture " + quote_text(name, 1024) + " not found: surfaces using it are untextured");
   return kNoIndex;
 }
 
@@ -162,9 +162,9 @@ class ObjParser {
       diag_.warn("obj-lines-points", loc(), "lines and points ('l', 'p') are not rendered");
     } else if (std::find(kIgnoredStatements.begin(), kIgnoredStatements.end(), key) != kIgnoredStatements.end()) {
       diag_.warn("obj-ignored-statement", loc(),
-                 "free-form geometry and display statements are ignored (" + quoted(key) + ")");
+                 "free-form geometry and display statements are ignored (" + quote_text(key) + ")");
     } else {
-      fail("unknown statement " + quoted(key));
+      fail("unknown statement " + quote_text(key));
     }
   }
 
@@ -172,9 +172,9 @@ class ObjParser {
     double value = 0;
     switch (parse_double(token, value)) {
       case NumberStatus::kOk: break;
-      case NumberStatus::kNotANumber: fail("expected a number, found " + quoted(token));
-      case NumberStatus::kOutOfRange: fail("number out of range " + quoted(token));
-      case NumberStatus::kNonFinite: fail("non-finite number " + quoted(token));
+      case NumberStatus::kNotANumber: fail("expected a number, found " + quote_text(token));
+      case NumberStatus::kOutOfRange: fail("number out of range " + quote_text(token));
+      case NumberStatus::kNonFinite: fail("non-finite number " + quote_text(token));
     }
     return value;
   }
@@ -199,7 +199,7 @@ class ObjParser {
     long long i = 0;
     const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), i);
     if (token.empty() || ec != std::errc() || ptr != token.data() + token.size())
-      fail(std::string("'f': bad ") + what + " index " + quoted(token));
+      fail(std::string("'f': bad ") + what + " index " + quote_text(token));
     if (i == 0) fail(std::string("'f': ") + what + " index 0 (OBJ indices start at 1)");
     const long long n = static_cast<long long>(count);
     const long long k = i > 0 ? i - 1 : n + i;
@@ -228,7 +228,7 @@ class ObjParser {
       const std::size_t s1 = corner.find('/');
       const std::size_t s2 = s1 == std::string_view::npos ? s1 : corner.find('/', s1 + 1);
       if (s2 != std::string_view::npos && corner.find('/', s2 + 1) != std::string_view::npos)
-        fail("'f': bad vertex " + quoted(corner) + " (expected v, v/vt, v//vn or v/vt/vn)");
+        fail("'f': bad vertex " + quote_text(corner) + " (expected v, v/vt, v//vn or v/vt/vn)");
       const std::string_view vs = corner.substr(0, s1);
       const std::string_view ts = s1 == std::string_view::npos ? std::string_view{} : corner.substr(s1 + 1, s2 - s1 - 1);
       const std::string_view ns = s2 == std::string_view::npos ? std::string_view{} : corner.substr(s2 + 1);
@@ -284,19 +284,19 @@ class ObjParser {
     }
     material_ = -1;
     diag_.warn("obj-unknown-material", loc(),
-               "material " + quoted(name, 1024) + " is not defined by a material library: default material");
+               "material " + quote_text(name, 1024) + " is not defined by a material library: default material");
   }
 
   void load_library(const std::string& name) {
     if (!options_.allow_includes) {
-      diag_.warn("obj-mtllib-disabled", loc(), "material libraries are disabled: " + quoted(name, 1024) + " not read");
+      diag_.warn("obj-mtllib-disabled", loc(), "material libraries are disabled: " + quote_text(name, 1024) + " not read");
       return;
     }
     const fs::path path = folder_ / name;
     std::error_code ec;
     if (!fs::exists(path, ec)) {
       diag_.warn("missing-mtl:" + name, loc(),
-                 "material library " + quoted(name, 1024) + " not found: its materials are the default");
+                 "material library " + quote_text(name, 1024) + " not found: its materials are the default");
       return;
     }
     std::istringstream text(read_file_bytes(path, loc()));
@@ -308,7 +308,7 @@ class ObjParser {
       diag_.warn("mtl-warning", FileLoc{path.string(), 0}, warning.substr(0, warning.find('\n')));
     for (std::size_t i = first; i < materials_.size(); ++i) {
       if (!finite_material(materials_[i]))
-        throw InputError(FileLoc{path.string(), 0}, "material " + quoted(materials_[i].name, 1024) + ": non-finite value");
+        throw InputError(FileLoc{path.string(), 0}, "material " + quote_text(materials_[i].name, 1024) + ": non-finite value");
       material_folders_.push_back(path.parent_path());
     }
   }

@@ -72,7 +72,7 @@ struct Header {
 };
 
 // Tokens may hold any byte; messages show at most 40 of them, escaped (base/error.h).
-std::string quote(std::string_view s) { return quoted(s, 40); }
+std::string quote(std::string_view s) { return quote_text(s, 40); }
 
 std::string number_text(double d) {
   std::array<char, 32> buf{};
