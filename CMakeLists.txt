@@ -30,6 +30,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(OpenEXR 3 CONFIG REQUIRED)  # HDR output (render -o out.exr)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 

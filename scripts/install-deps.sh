@@ -9,7 +9,7 @@ packages=(
   g++ cmake make ninja-build pkg-config
   # libraries (see README "Dependencies")
   libtbb-dev libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libstb-dev
-  libtinyobjloader-dev libembree-dev
+  libtinyobjloader-dev libembree-dev libopenexr-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # the tests' exact ray reference (rational arithmetic)

@@ -23,3 +23,5 @@ endfunction()
 foreach(module base geometry scene io accel lvb render sim apps)
   lvbrt_module_tests(${module})
 endforeach()
+# The HDR tests read the written OpenEXR files back with OpenEXR itself.
+target_link_libraries(lvbrt_render_tests PRIVATE OpenEXR::OpenEXR)

@@ -40,8 +40,8 @@ lvbrt_add_module(lvb
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
           render/render_stats.cpp render/render_options.cpp render/renderer.cpp render/lvb_shadow_policy.cpp
-          render/light_test_map.cpp render/shadow_workload.cpp
-  LIBS PRIVATE PkgConfig::STB
+          render/light_test_map.cpp render/shadow_workload.cpp render/image_file.cpp
+  LIBS PRIVATE PkgConfig::STB OpenEXR::OpenEXR
   DEPENDS lvb accel scene)
 
 # The hardware simulator (sim/core, sim/cache, sim/dram, later sim/units) has its own file.

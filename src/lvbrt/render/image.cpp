@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lvbrt/base/output_file.h"
+
 namespace lvbrt {
 
 float srgb_encode(float linear) {
@@ -42,12 +44,20 @@ Image8 to_srgb8(const Image& image) {
   return out;
 }
 
-void write_png(const std::filesystem::path& path, const Image8& image) {
-  const std::string name = path.string();
+std::vector<std::uint8_t> encode_png(const Image8& image) {
+  std::vector<std::uint8_t> bytes;
+  const auto append = [](void* context, void* data, int size) {
+    auto& out = *static_cast<std::vector<std::uint8_t>*>(context);
+    const auto* p = static_cast<const std::uint8_t*>(data);
+    out.insert(out.end(), p, p + size);
+  };
   if (image.width <= 0 || image.height <= 0 ||
-      !stbi_write_png(name.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
-    throw std::runtime_error(name + ": cannot write PNG");
+      !stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3))
+    throw std::runtime_error("cannot encode a " + std::to_string(image.width) + "x" + std::to_string(image.height) + " PNG");
+  return bytes;
 }
+
+void write_png(const std::filesystem::path& path, const Image8& image) { write_output_file(path, encode_png(image)); }
 
 double psnr(const Image8& a, const Image8& b) {
   if (a.width != b.width || a.height != b.height || a.rgb.size() != b.rgb.size())

@@ -36,7 +36,12 @@ float srgb_decode(std::uint8_t code);
 /// Clamps to [0, 1], applies the sRGB curve and rounds to 8 bits. Non-finite values become 0.
 Image8 to_srgb8(const Image& image);
 
-/// Writes an 8-bit RGB PNG (stb_image_write). Throws std::runtime_error naming the file.
+/// `image` as an 8-bit RGB PNG file's bytes (stb_image_write). Throws std::runtime_error
+/// for an empty image.
+std::vector<std::uint8_t> encode_png(const Image8& image);
+
+/// Writes encode_png(image) through an OutputFile (base/output_file.h): OutputError naming the
+/// file when it cannot be written.
 void write_png(const std::filesystem::path& path, const Image8& image);
 
 /// Peak signal-to-noise ratio of two equally sized 8-bit images over all channels, in dB
