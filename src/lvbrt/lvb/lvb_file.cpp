@@ -5,6 +5,7 @@
 
 #include "lvbrt/accel/kdtree_io.h"
 #include "lvbrt/base/error.h"
+#include "lvbrt/base/output_file.h"
 
 namespace lvbrt {
 namespace {
@@ -16,7 +17,7 @@ constexpr std::uint32_t kVersion = 2;
 
 }  // namespace
 
-void save_lvb(const std::filesystem::path& path, const LvbFile& f) {
+std::vector<std::uint8_t> encode_lvb(const LvbFile& f) {
   using namespace binio;
   std::vector<std::uint8_t> out;
   put_bytes(out, kMagic, sizeof kMagic);
@@ -30,11 +31,10 @@ void save_lvb(const std::filesystem::path& path, const LvbFile& f) {
   put<std::uint64_t>(out, f.table.leaf_count());
   put<std::uint64_t>(out, f.table.light_count());
   put_vector(out, f.table.words());
-  std::ofstream file(path, std::ios::binary);
-  if (!file) throw InputError(FileLoc{path.string(), 0}, "cannot write file");
-  file.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size()));
-  if (!file) throw InputError(FileLoc{path.string(), 0}, "write error");
+  return out;
 }
+
+void save_lvb(const std::filesystem::path& path, const LvbFile& f) { write_output_file(path, encode_lvb(f)); }
 
 LvbFile load_lvb(const std::filesystem::path& path, std::span<const TriangleVertices> triangles,
                  std::span<const Vec3d> lights) {

@@ -23,6 +23,10 @@ struct LvbFile {
   LvbTable table;
 };
 
+/// The file's bytes (magic, version, identity header, tree, bits).
+std::vector<std::uint8_t> encode_lvb(const LvbFile& file);
+
+/// Writes encode_lvb(file) through an OutputFile (base/output_file.h); OutputError on failure.
 void save_lvb(const std::filesystem::path& path, const LvbFile& file);
 
 /// Loads and checks the file against the scene it is used with; throws InputError naming the
