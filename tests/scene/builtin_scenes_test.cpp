@@ -307,3 +307,16 @@ TEST(BuiltinCornell, DeterministicAndGolden) {
 
 }  // namespace
 }  // namespace lvbrt
+
+namespace lvbrt {
+namespace {
+
+TEST(BuiltinScenes, TessellationAppliesToTheirSpheres) {
+  const SceneDescription coarse = make_builtin_scene("city", 8), fine = make_builtin_scene("city");
+  EXPECT_LT(coarse.triangle_count(), fine.triangle_count());
+  EXPECT_LT(make_builtin_scene("cornell", 8).triangle_count(), make_builtin_scene("cornell").triangle_count());
+  EXPECT_EQ(make_builtin_scene("cornell", kDefaultTessellation).triangle_count(), make_builtin_scene("cornell").triangle_count());
+}
+
+}  // namespace
+}  // namespace lvbrt

@@ -28,19 +28,40 @@ std::string supported_scene_formats() {
   return "builtin:NAME (city, cornell), .aff/.nff (BART), .ply, .obj";
 }
 
+SceneFormat scene_format_of(const std::string& spec) {
+  if (spec.starts_with(kBuiltinPrefix)) return SceneFormat::kBuiltin;
+  std::string ext = std::filesystem::path(spec).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".aff" || ext == ".nff") return SceneFormat::kAff;
+  if (ext == ".ply") return SceneFormat::kPly;
+  if (ext == ".obj") return SceneFormat::kObj;
+  throw InputError(FileLoc{spec, 0}, "unknown scene format " + quote_text(ext) + " (supported: " +
+                                         supported_scene_formats() + ")");
+}
+
+const char* to_string(SceneFormat format) {
+  switch (format) {
+    case SceneFormat::kBuiltin: return "builtin";
+    case SceneFormat::kAff: return "AFF";
+    case SceneFormat::kPly: return "PLY";
+    case SceneFormat::kObj: return "OBJ";
+  }
+  return "?";
+}
+
 SceneDescription load_scene(const std::string& spec, const LoadOptions& options,
                             Diagnostics& diagnostics) {
   Stopwatch clock;
-  if (spec.starts_with(kBuiltinPrefix)) {
-    SceneDescription scene = make_builtin_scene(std::string_view(spec).substr(kBuiltinPrefix.size()));
+  const SceneFormat format = scene_format_of(spec);
+  if (format == SceneFormat::kBuiltin) {
+    SceneDescription scene =
+        make_builtin_scene(std::string_view(spec).substr(kBuiltinPrefix.size()), options.tessellation);
     add_lights(scene, options.extra_lights);
     scene.stats.load_seconds = clock.seconds();
     return scene;
   }
   const std::filesystem::path path(spec);
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".aff" || ext == ".nff") {
+  if (format == SceneFormat::kAff) {
     SceneDescription scene = read_aff(path, options, diagnostics);
     add_lights(scene, options.extra_lights);
     return scene;
@@ -48,14 +69,10 @@ SceneDescription load_scene(const std::string& spec, const LoadOptions& options,
 
   SceneDescription scene;
   scene.source = spec;
-  if (ext == ".ply") {
+  if (format == SceneFormat::kPly)
     read_ply(path, scene, diagnostics);
-  } else if (ext == ".obj") {
+  else
     read_obj(path, options, scene, diagnostics);
-  } else {
-    throw InputError(FileLoc{spec, 0}, "unknown scene format '" + ext + "' (supported: " +
-                                           supported_scene_formats() + ")");
-  }
   if (scene.materials.empty()) scene.materials.push_back(Material{});
   const Aabbd bounds = static_bounds(scene);
   scene.camera = frame_bounds(bounds);

@@ -18,4 +18,11 @@ SceneDescription load_scene(const std::string& spec, const LoadOptions& options,
 /// The formats load_scene accepts, for help texts.
 std::string supported_scene_formats();
 
+enum class SceneFormat { kBuiltin, kAff, kPly, kObj };
+/// The format `spec` names ("builtin:" prefix or the extension, any case). Throws InputError
+/// naming the supported formats for anything else.
+SceneFormat scene_format_of(const std::string& spec);
+/// "builtin", "AFF", "PLY", "OBJ", for messages.
+const char* to_string(SceneFormat format);
+
 }  // namespace lvbrt

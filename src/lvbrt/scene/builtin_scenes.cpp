@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -209,7 +210,7 @@ void add_lamp(Builder& b, std::uint32_t material, const Vec3d& pole, const Vec3d
   b.light(light_at, color);
 }
 
-SceneDescription make_city() {
+SceneDescription make_city(int tessellation) {
   Builder b;
   b.loc = FileLoc{"builtin:city", 0};
   b.scene.source = "builtin:city";
@@ -267,7 +268,7 @@ SceneDescription make_city() {
   }
   b.keep(std::move(plaza));
   MeshSource sphere = b.fresh(mat.glass);  // its own mesh: it carries normals, boxes do not
-  append_sphere(sphere, {px, kCurb + 1 + 9, pz}, 9, kDefaultTessellation);
+  append_sphere(sphere, {px, kCurb + 1 + 9, pz}, 9, tessellation);
   b.keep(std::move(sphere));
 
   // Lights: a warm sun-like one, two high floodlights, one above a crossing, and two street
@@ -344,7 +345,7 @@ void add_rotated_box(Builder& b, std::uint32_t material, double cx, double cz, d
   b.keep(std::move(m));
 }
 
-SceneDescription make_cornell() {
+SceneDescription make_cornell(int tessellation) {
   Builder b;
   b.loc = FileLoc{"builtin:cornell", 0};
   b.scene.source = "builtin:cornell";
@@ -372,8 +373,10 @@ SceneDescription make_cornell() {
   add_rotated_box(b, white, 368, 351, 82.5, 330, 24, 7, 25);   // tall, about +16°
   add_rotated_box(b, white, 185, 169, 82.5, 165, 24, -7, 25);  // short, about -16°
   MeshSource ball = b.fresh(mirror), lens = b.fresh(glass);
-  append_sphere(ball, {185, 165 + 60, 169}, 60, 48);  // resting on the short box
-  append_sphere(lens, {400, 75, 120}, 75, 48);
+  // Half the segments of the scene files' spheres (48 by default): they fill less of the view.
+  const int segments = std::max(3, tessellation / 2);
+  append_sphere(ball, {185, 165 + 60, 169}, 60, segments);  // resting on the short box
+  append_sphere(lens, {400, 75, 120}, 75, segments);
   b.keep(std::move(ball));
   b.keep(std::move(lens));
 
@@ -395,12 +398,13 @@ SceneDescription make_cornell() {
 
 std::vector<std::string> builtin_scene_names() { return {"city", "cornell"}; }
 
-SceneDescription make_builtin_scene(std::string_view name) {
-  if (name == "city") return make_city();
-  if (name == "cornell") return make_cornell();
+SceneDescription make_builtin_scene(std::string_view name, int tessellation) {
+  if (tessellation < 3) throw std::invalid_argument("make_builtin_scene: tessellation below 3");
+  if (name == "city") return make_city(tessellation);
+  if (name == "cornell") return make_cornell(tessellation);
   std::string known;
   for (const std::string& n : builtin_scene_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown builtin scene '" + std::string(name) + "' (known: " + known + ")");
+  throw InputError("unknown builtin scene " + quote_text(name) + " (known: " + known + ")");
 }
 
 }  // namespace lvbrt
