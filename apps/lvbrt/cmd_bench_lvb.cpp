@@ -5,18 +5,19 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
+#include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
 #include "lvbrt/accel/embree_scene.h"
@@ -25,6 +26,7 @@
 #include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/shadow_workload.h"
+#include "progress.h"
 
 namespace lvbrt::cli {
 namespace {
@@ -32,7 +34,7 @@ namespace {
 struct BenchLvbArgs {
   SceneArgs scene;
   KdArgs kd;
-  std::string bounds = "tight";
+  std::string bounds = kDefaultLvbBounds;
   int max_depth = 0;
   int threads = 0;
   int repeats = 3;
@@ -61,7 +63,7 @@ struct ChunkScratch {
 // trace go to `engine` in one batch call per chunk.
 template <class Engine, class Decide>
 double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::vector<std::uint8_t>& answers,
-                         Decide&& decide) {
+                         const std::function<void()>& step, Decide&& decide) {
   answers.assign(n, 0);
   tbb::enumerable_thread_specific<ChunkScratch> scratch;
   double best = 1e300;
@@ -89,6 +91,7 @@ double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::
       }
     });
     best = std::min(best, clock.seconds());
+    step();
   }
   return best;
 }
@@ -99,13 +102,17 @@ std::size_t count_differences(const std::vector<std::uint8_t>& a, const std::vec
   return n;
 }
 
+void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, const KdTreeConfig& config, int threads);
+
 void run_bench_lvb(const BenchLvbArgs& args) {
-  const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   const LvbBounds bounds = parse_lvb_bounds(args.bounds);
-  const KdTreeConfig config = kd_config(args.kd);
+  const KdTreeConfig config = kd_config(args.kd);  // an unknown preset fails before loading
+  WorkerThreads workers(args.threads);
   const LoadedScene loaded = load(args.scene);
-  const Scene& scene = loaded.scene;
+  workers.run([&] { run_passes(args, loaded.scene, bounds, config, workers.count()); });
+}
+
+void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, const KdTreeConfig& config, int threads) {
   const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
   const KdTree tree = KdTree::build(triangles, config);
   const LvbResult bits = compute_lvb(tree, scene.light_positions(), {bounds, LvbMethod::kHierarchical});
@@ -128,42 +135,48 @@ void run_bench_lvb(const BenchLvbArgs& args) {
     ray = tests[i].ray;
     return bits.table.bit(tests[i].query.leaf, tests[i].query.light) ? ShadowDecision::kTrace : ShadowDecision::kLit;
   };
+  Progress progress("bench lvb");
+  std::uint64_t done = 0;
+  const std::uint64_t steps = 5 * static_cast<std::uint64_t>(args.repeats);
+  const std::function<void()> step = [&] { progress.update(++done, steps); };
   std::vector<PassTime> passes;
   std::vector<std::uint8_t> off, paper, exact, scratch;
-  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, trace_all)});
+  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, step, trace_all)});
   const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& answers) {
     const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
-    return best_pass_seconds(args.repeats, n, kd, answers, [&](std::size_t i, Ray& ray) {
+    return best_pass_seconds(args.repeats, n, kd, answers, step, [&](std::size_t i, Ray& ray) {
       ray = tests[i].ray;
       return policy.decide(tests[i].query, ray);
     });
   };
   passes.push_back({"kd-tree, LVB paper", bit_one, with_policy(LvbMode::kPaper, paper)});
   passes.push_back({"kd-tree, LVB exact", bit_one, with_policy(LvbMode::kExact, exact)});
-  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, trace_all)});
+  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_all)});
   const std::size_t embree_differences = count_differences(off, scratch);
-  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, trace_bit_one)});
+  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_bit_one)});
+  progress.finish();
   const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
   if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
 
   const double base = passes[0].seconds, peer = passes[3].seconds;
   const double culled = n ? 1.0 - double(bit_one) / double(n) : 0.0;
   if (args.json) {
-    nlohmann::json j = {{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
-                        {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
-                        {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
-                        {"embree_disagreements", embree_differences}, {"repeats", args.repeats}};
+    nlohmann::json j = json_document("lvbrt.bench.lvb", 1);
+    j.update({{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
+              {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
+              {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
+              {"embree_disagreements", embree_differences}, {"repeats", args.repeats}, {"host", host_json()}});
     for (const PassTime& p : passes)
       j["passes"].push_back({{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
                              {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
                              {"speedup_over_embree_all", p.seconds > 0 ? peer / p.seconds : 0.0}});
-    std::cout << j.dump(2) << '\n';
+    write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::printf("%s: %zu shadow tests (hits facing a light, max depth %d), %zu lights, kd preset '%s' (%zu leaves), "
-              "%s bounds, %d threads\n",
-              scene.source.c_str(), n, args.max_depth, scene.lights.size(), args.kd.preset.c_str(), tree.leaves().size(),
-              to_string(bounds), threads);
+  std::printf("%s: %s (hits facing a light, max depth %d), %s, kd preset '%s' (%zu leaves), %s bounds, %s\n",
+              scene.source.c_str(), count_of(n, "shadow test").c_str(), args.max_depth,
+              count_of(scene.lights.size(), "light").c_str(), args.kd.preset.c_str(), tree.leaves().size(),
+              to_string(bounds), count_of(static_cast<std::uint64_t>(threads), "thread").c_str());
   std::printf("LVB culls %.2f%% of the tests; paper mode answered %zu wrongly; Embree disagreed with the kd-tree on %zu\n",
               100 * culled, paper_wrong, embree_differences);
   std::printf("%-20s %12s %10s %10s %12s\n", "", "full rays", "time", "vs off", "vs Embree");
@@ -183,7 +196,7 @@ void register_bench_lvb(CLI::App& bench) {
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   cmd->add_option("--max-depth", args->max_depth, "Bounces whose hits also make shadow tests (0: primary only, as in the paper)")
       ->check(CLI::Range(0, 64))->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", args->threads, "Worker threads, used as given (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
   cmd->callback([args] { run_bench_lvb(*args); });

@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
+#include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
 #include "lvbrt/accel/kdtree.h"
@@ -143,14 +145,17 @@ void register_info(CLI::App& app) {
   cmd->add_flag("--accel", args->accel, "Also build the kd-tree and print its statistics");
   add_kd_options(*cmd, args->kd);
   cmd->add_flag("--json", args->json, "Print JSON on stdout instead of text");
-  cmd->callback([args] {
+  cmd->callback([args, cmd] {
+    if (!args->accel) refuse_if_given(*cmd, kd_option_names(), "only with --accel (info builds no kd-tree without it)");
+    const KdTreeConfig config = kd_config(args->kd);  // an unknown preset fails before loading
     const LoadedScene s = load(args->scene);
     std::optional<KdTree> tree;
-    if (args->accel) tree = KdTree::build(s.scene.triangle_vertices(), kd_config(args->kd));
+    if (args->accel) tree = KdTree::build(s.scene.triangle_vertices(), config);
     if (args->json) {
-      nlohmann::json j = info_json(s);
+      nlohmann::json j = json_document("lvbrt.info", 1);
+      j.update(info_json(s));
       if (tree) j["accel"] = accel_json(*tree, args->kd.preset);
-      std::cout << j.dump(2) << '\n';
+      write_stdout(j.dump(2) + '\n');
     } else {
       print_text(s);
       if (tree) print_accel(*tree, args->kd.preset);

@@ -8,7 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
+#include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
 #include "lvbrt/accel/kdtree_io.h"
@@ -21,7 +23,7 @@ namespace {
 struct LvbArgs {
   SceneArgs scene;
   KdArgs kd;
-  std::string bounds = "cell";
+  std::string bounds = kDefaultLvbBounds;
   bool reference = false;
   bool json = false;
   std::string save;
@@ -29,9 +31,14 @@ struct LvbArgs {
 
 void run_lvb(const LvbArgs& args) {
   const LvbBounds bounds = parse_lvb_bounds(args.bounds);
+  const KdTreeConfig config = kd_config(args.kd);  // an unknown preset fails before loading
+  if (args.json && args.save == "-") throw UsageError("--save -: standard output carries --json's report; name a file");
+  Outputs outputs;
+  OutputFile* save = args.save.empty() ? nullptr : &outputs.add("--save", args.save);
+  std::FILE* report = outputs.report();
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
-  const KdTree tree = KdTree::build(scene.triangle_vertices(), kd_config(args.kd));
+  const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
   const std::vector<Vec3d> lights = scene.light_positions();
 
   const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
@@ -41,18 +48,21 @@ void run_lvb(const LvbArgs& args) {
     if (!(ref->table == hier.table)) throw std::runtime_error("reference and hierarchical LVB bits differ (a bug)");
   }
   const std::size_t all = tree.leaves().size(), nonempty = hier.nonempty_leaves;
-  if (!args.save.empty()) {
+  if (save) {
     const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
-    save_lvb(args.save, LvbFile{scene.source, triangles_fingerprint(triangles), lights, bounds, tree, hier.table});
-    std::fprintf(stderr, "lvbrt: wrote the kd-tree and its LVB bits to %s\n", args.save.c_str());
+    save->write(encode_lvb(LvbFile{scene.source, triangles_fingerprint(triangles), lights, bounds, tree, hier.table}));
+    outputs.commit_all();
+    if (!quiet() && !save->is_stdout())
+      std::fprintf(stderr, "lvbrt: wrote the kd-tree and its LVB bits to %s\n", args.save.c_str());
   }
 
   if (args.json) {
-    nlohmann::json j = {{"scene", scene.source}, {"bounds", to_string(bounds)}, {"kd_preset", args.kd.preset},
+    nlohmann::json j = json_document("lvbrt.lvb", 1);
+    j.update({{"scene", scene.source}, {"bounds", to_string(bounds)}, {"kd_preset", args.kd.preset},
                         {"triangles", scene.triangles.size()}, {"leaves", all}, {"nonempty_leaves", nonempty},
                         {"lights", lights.size()}, {"margin", hier.margin}, {"memory_bytes", hier.table.memory_bytes()},
                         {"kd_build_seconds", tree.stats().build_seconds},
-                        {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}};
+                        {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}});
     for (std::size_t l = 0; l < lights.size(); ++l) {
       const LvbLightStats& s = hier.per_light[l];
       j["per_light"].push_back({{"light", l},
@@ -64,13 +74,13 @@ void run_lvb(const LvbArgs& args) {
                                 {"box_tests_hierarchical", s.box_tests},
                                 {"candidates_reference", ref ? nlohmann::json(ref->per_light[l].candidates) : nlohmann::json(nullptr)}});
     }
-    std::cout << j.dump(2) << '\n';
+    write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::printf("%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %zu lights; %s bounds\n",
-              scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty, lights.size(),
-              to_string(bounds));
-  std::printf("%5s %10s %9s %9s   %-27s %12s %s\n", "light", "culled", "/nonempty", "/all", "frustums 0/1/2/3",
+  std::fprintf(report, "%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %s; %s bounds\n",
+              scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty,
+              count_of(lights.size(), "light").c_str(), to_string(bounds));
+  std::fprintf(report, "%5s %10s %9s %9s   %-27s %12s %s\n", "light", "culled", "/nonempty", "/all", "frustums 0/1/2/3",
               "box tests", ref ? "candidates (reference)" : "");
   for (std::size_t l = 0; l < lights.size(); ++l) {
     const LvbLightStats& s = hier.per_light[l];
@@ -78,16 +88,16 @@ void run_lvb(const LvbArgs& args) {
     std::snprintf(cases, sizeof cases, "%llu/%llu/%llu/%llu", (unsigned long long)s.frustum_cases[0],
                   (unsigned long long)s.frustum_cases[1], (unsigned long long)s.frustum_cases[2],
                   (unsigned long long)s.frustum_cases[3]);
-    std::printf("%5zu %10llu %8.2f%% %8.2f%%   %-27s %12llu", l, (unsigned long long)s.culled_leaves,
+    std::fprintf(report, "%5zu %10llu %8.2f%% %8.2f%%   %-27s %12llu", l, (unsigned long long)s.culled_leaves,
                 100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(nonempty, 1)),
                 100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(all, 1)), cases,
                 (unsigned long long)s.box_tests);
-    if (ref) std::printf(" %llu", (unsigned long long)ref->per_light[l].candidates);
-    std::printf("\n");
+    if (ref) std::fprintf(report, " %llu", (unsigned long long)ref->per_light[l].candidates);
+    std::fprintf(report, "\n");
   }
-  std::printf("preprocess: hierarchical %.3f s", hier.seconds);
-  if (ref) std::printf(", reference %.3f s (%.1fx), bits identical", ref->seconds, ref->seconds / std::max(hier.seconds, 1e-9));
-  std::printf("; %zu bytes of bits; margin %.3g\n", hier.table.memory_bytes(), hier.margin);
+  std::fprintf(report, "preprocess: hierarchical %.3f s", hier.seconds);
+  if (ref) std::fprintf(report, ", reference %.3f s (%.1fx), bits identical", ref->seconds, ref->seconds / std::max(hier.seconds, 1e-9));
+  std::fprintf(report, "; %zu bytes of bits; margin %.3g\n", hier.table.memory_bytes(), hier.margin);
 }
 
 }  // namespace
@@ -99,7 +109,7 @@ void register_lvb(CLI::App& app) {
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box: cell (the paper) or tight")->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   cmd->add_flag("--reference", args->reference, "Also run the paper's O(n^2) reference loop, time it and check the bits agree");
-  cmd->add_option("--save", args->save, "Write the kd-tree and the bits to FILE (for render --lvb-file)");
+  cmd->add_option("--save", args->save, "Write the kd-tree and the bits to FILE (for render --lvb-file; - for stdout)");
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
   cmd->callback([args] { run_lvb(*args); });
 }

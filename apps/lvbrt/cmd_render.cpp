@@ -1,34 +1,30 @@
-// `lvbrt render SCENE -o out.png`: the Whitted renderer (docs/render.md). The PNG and the
+// `lvbrt render SCENE -o out.png`: the Whitted renderer (docs/render.md). The image and the
 // summary paragraph are the results (summary on stdout, --json FILE for the statistics);
-// warnings and the progress bar go to stderr.
-
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <unistd.h>
+// warnings and progress go to stderr.
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
+#include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
-#include "lvbrt/base/stopwatch.h"
-#include "lvbrt/render/image.h"
-#include "lvbrt/render/light_test_map.h"
+#include "lvbrt/base/host_memory.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/lvb/lvb_file.h"
+#include "lvbrt/render/image_file.h"
+#include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
+#include "progress.h"
 
 namespace lvbrt::cli {
 namespace {
@@ -43,14 +39,24 @@ struct RenderArgs {
   int max_depth = 5;
   int threads = 0;
   int tile_size = 16;
-  bool quiet = false;
+  double exposure = 0;
+  std::string exr_pixel = "half";
   std::string lvb = "off";
-  std::string lvb_bounds = "cell";
+  std::string lvb_bounds = kDefaultLvbBounds;
   std::string lvb_file;
   bool lvb_verify = false;
   bool lvb_baseline = false;
   int lvb_debug_light = -1;
   std::string lvb_debug_image;
+};
+
+/// The options once checked against each other.
+struct RenderPlan {
+  std::vector<std::string> engines;
+  bool both = false;
+  LvbMode lvb_mode = LvbMode::kOff;
+  LvbBounds lvb_bounds = LvbBounds::kTight;
+  ImageEncoding encoding;
 };
 
 /// What LVB culling did in a kd-tree render (absent for --lvb off).
@@ -69,7 +75,7 @@ struct EngineRun {
   double build_seconds = 0;
   std::filesystem::path output;
   RenderResult result;
-  Image8 png;
+  Image8 png;  ///< the 8-bit image (what a PNG holds; compared between engines)
   std::optional<LvbRun> lvb;
   std::filesystem::path debug_image;  ///< --lvb-debug-light's picture (kd-tree run only)
   int debug_light = -1;
@@ -102,45 +108,11 @@ nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
   return j;
 }
 
-/// A one-line bar on stderr, redrawn when the percentage changes; only on a terminal.
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) != 0) {}
-  ~ProgressBar() {
-    if (enabled_ && drawn_) std::fprintf(stderr, "\r\033[K");
-  }
-  ProgressBar(const ProgressBar&) = delete;
-  ProgressBar& operator=(const ProgressBar&) = delete;
-
-  RenderProgress callback() {
-    if (!enabled_) return {};
-    return [this](std::size_t done, std::size_t total) {
-      const int percent = static_cast<int>(100 * done / total);
-      const std::lock_guard lock(mutex_);
-      if (percent == last_) return;
-      last_ = percent;
-      drawn_ = true;
-      constexpr int kWidth = 40;
-      const int fill = percent * kWidth / 100;
-      std::fprintf(stderr, "\r%s [%s%s] %3d%%", label_.c_str(), std::string(fill, '#').c_str(),
-                   std::string(kWidth - fill, '.').c_str(), percent);
-      std::fflush(stderr);
-    };
-  }
-
- private:
-  std::string label_;
-  bool enabled_;
-  bool drawn_ = false;
-  int last_ = -1;
-  std::mutex mutex_;
-};
-
 // out.png -> out.lvb-light2.png, unless --lvb-debug-image names the file.
 std::filesystem::path debug_image_path(const RenderArgs& args) {
   if (!args.lvb_debug_image.empty()) return args.lvb_debug_image;
   std::filesystem::path p = args.output;
-  p.replace_filename(p.stem().string() + ".lvb-light" + std::to_string(args.lvb_debug_light) + p.extension().string());
+  p.replace_filename(p.stem().string() + ".lvb-light" + std::to_string(args.lvb_debug_light) + ".png");
   return p;
 }
 
@@ -157,14 +129,66 @@ std::filesystem::path engine_output(const std::filesystem::path& out, const std:
   return p;
 }
 
-// Fails before a long render rather than after it.
-void check_writable(const std::filesystem::path& path) {
-  if (path.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(path.parent_path(), ec);
+// Refuses combinations in which an option would do nothing or outputs would collide.
+RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
+  RenderPlan plan;
+  if (args.engine != "kdtree" && args.engine != "embree" && args.engine != "both")
+    throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
+  plan.both = args.engine == "both";
+  plan.engines = plan.both ? std::vector<std::string>{"kdtree", "embree"} : std::vector<std::string>{args.engine};
+  plan.lvb_mode = parse_lvb_mode(args.lvb);
+  plan.lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
+  if (args.engine == "embree") refuse_if_given(cmd, kd_option_names(), "Embree builds its own BVH (--engine embree)");
+  if (plan.lvb_mode == LvbMode::kOff) {
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds", "--lvb-verify", "--lvb-baseline", "--lvb-debug-light"},
+                    "only with --lvb paper or exact");
+  } else if (args.engine != "kdtree") {
+    throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
   }
-  std::ofstream probe(path, std::ios::binary | std::ios::app);
-  if (!probe) throw UsageError("cannot write '" + path.string() + "'");
+  if (!args.lvb_file.empty()) {
+    refuse_if_given(cmd, {"--lvb-bounds"}, "the bits' bounds come from --lvb-file");
+    refuse_if_given(cmd, kd_option_names(), "the kd-tree comes from --lvb-file");
+  }
+  if (args.lvb_debug_light < 0) refuse_if_given(cmd, {"--lvb-debug-image"}, "also give --lvb-debug-light K");
+  try {
+    // A device or FIFO (-o /dev/null) has no extension to go by: it gets a PNG.
+    std::error_code ec;
+    const auto status = std::filesystem::status(args.output, ec);
+    const bool special = !ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+                         !std::filesystem::is_directory(status);
+    plan.encoding.format = special ? ImageFormat::kPng : image_format_of(args.output);
+  } catch (const InputError& e) {
+    throw UsageError("-o: " + std::string(e.what()));
+  }
+  if (!args.lvb_debug_image.empty() && !std::filesystem::path(args.lvb_debug_image).extension().string().ends_with(".png"))
+    throw UsageError("--lvb-debug-image: the picture is a PNG; name a .png file");
+  if (plan.encoding.format != ImageFormat::kPng)
+    refuse_if_given(cmd, {"--exposure"}, "applies to PNG output; " + std::string(to_string(plan.encoding.format)) +
+                                             " holds the linear values");
+  if (plan.encoding.format != ImageFormat::kExr) refuse_if_given(cmd, {"--exr-pixel"}, "only for .exr output");
+  plan.encoding.exposure = args.exposure;
+  plan.encoding.exr_pixel = args.exr_pixel == "float" ? ExrPixel::kFloat : ExrPixel::kHalf;
+  if (args.output == "-" && plan.both) throw UsageError("-o -: --engine both writes two images; name a file");
+  if (args.output == "-" && args.lvb_debug_light >= 0 && args.lvb_debug_image.empty())
+    throw UsageError("--lvb-debug-light: with -o -, name the picture with --lvb-debug-image");
+  return plan;
+}
+
+// The frame's buffers are allocated during the render; a frame that cannot fit is refused
+// before any work, with the estimate (a process that outgrows memory is killed silently).
+void check_frame_fits(const Camera& camera, const RenderArgs& args, const RenderPlan& plan) {
+  const double pixels = double(camera.width) * double(camera.height);
+  const double kept_per_engine = sizeof(Rgb) + 3;  // linear image + the 8-bit one
+  const double extra_render = (args.lvb_baseline || args.lvb_verify) ? sizeof(Rgb) : 0;
+  const double light_map = args.lvb_debug_light >= 0 ? sizeof(LightTestTally) + 3 : 0;
+  constexpr double kTileStatistics = 2;  // per-tile counters, about 500 bytes per 16x16 tile
+  const double bytes = pixels * (kept_per_engine * double(plan.engines.size()) + extra_render + light_map +
+                                 kTileStatistics + encoding_bytes_per_pixel(plan.encoding));
+  const auto available = available_memory_bytes();
+  if (!available || bytes <= double(*available)) return;
+  throw UsageError("a " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " frame needs about " +
+                   memory_text(static_cast<std::uint64_t>(bytes)) + " for its image buffers, more than the " +
+                   memory_text(*available) + " of memory available; lower --width/--height");
 }
 
 double mrays(const RenderStats& s) { return s.wall_seconds > 0 ? double(s.rays_traced()) / s.wall_seconds / 1e6 : 0; }
@@ -212,40 +236,85 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
             {"shading", t.shading / sum}}}};
 }
 
-void print_summary(const EngineRun& run, const Scene& scene, const RenderArgs& args) {
+// "12,345 of 518,400": counts in summaries are long.
+std::string grouped(std::uint64_t n) {
+  std::string digits = std::to_string(n), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+
+// What culling did, in one sentence: tests decided without a full ray, the wrong ones (when
+// verified), the shadow time with and without.
+std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
+  std::uint64_t culled = 0, wrong = 0;
+  for (const LvbLightCounts& c : lvb.counts) {
+    culled += c.culled;
+    wrong += c.wrong;
+  }
+  const LightStats shadow = s.shadow_totals();
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "LVB (%s mode, %s bounds): %s of %s shadow tests (%.2f%%) decided without a %s; ",
+                to_string(lvb.mode), to_string(lvb.bounds), grouped(culled).c_str(), grouped(shadow.tests).c_str(),
+                shadow.tests ? 100.0 * double(culled) / double(shadow.tests) : 0.0,
+                lvb.mode == LvbMode::kExact ? "full ray (only the leaf's own triangles tested)" : "ray");
+  std::string text = buf;
+  if (lvb.verified)
+    text += count_of(wrong, "wrong decision") + " (every culled test traced in full to check, in a separate pass)";
+  else
+    text += "wrong decisions not checked (--lvb-verify checks them)";
+  std::snprintf(buf, sizeof buf, "; shadow phase %.3f thread-seconds", s.times.shadow);
+  text += buf;
+  if (lvb.baseline) {
+    std::snprintf(buf, sizeof buf, ", %.3f without LVB (image %s).", lvb.baseline->times.shadow,
+                  lvb.identical_to_baseline ? "identical" : "different");
+    return text + buf;
+  }
+  return text + " (--lvb-baseline times it without LVB).";
+}
+
+void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, const RenderArgs& args,
+                   const std::string& written) {
   const RenderStats& s = run.result.stats;
   const LightStats shadow = s.shadow_totals();
   const PhaseTimes& t = s.times;
   const double sum = t.total() > 0 ? t.total() : 1;
-  std::printf(
-      "Rendered %s at %dx%d (t = %g), %d spp, max depth %d, with %s on %d threads in %.3f s (build %.3f s): "
-      "%llu primary, %llu reflection, %llu refraction and %llu shadow rays (%llu shadow tests for %zu lights, "
-      "%llu skipped facing away, %llu occluded), %llu hits, %.2f Mrays/s. Time: primary %.1f%%, secondary %.1f%%, "
-      "shadow %.1f%%, shading %.1f%% of %.3f thread-seconds. Wrote %s.\n",
-      scene.source.c_str(), scene.camera.width, scene.camera.height, scene.time, args.spp, args.max_depth,
-      run.engine.c_str(), s.threads, s.wall_seconds, run.build_seconds, (unsigned long long)s.primary_rays,
-      (unsigned long long)s.reflection_rays, (unsigned long long)s.refraction_rays,
-      (unsigned long long)shadow.traced, (unsigned long long)shadow.tests, scene.lights.size(),
-      (unsigned long long)shadow.facing_away, (unsigned long long)shadow.occluded, (unsigned long long)s.hits(),
-      mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum, 100 * t.shadow / sum, 100 * t.shading / sum,
-      t.total(), run.output.string().c_str());
+  std::fprintf(out,
+               "Rendered %s at %dx%d (t = %g), %d spp, max depth %d, with %s on %s in %.3f s (build %.3f s): "
+               "%llu primary, %llu reflection, %llu refraction and %llu shadow rays (%s for %s, %llu skipped facing "
+               "away, %llu occluded), %llu hits, %.2f Mrays/s. Time: primary %.1f%%, secondary %.1f%%, shadow %.1f%%, "
+               "shading %.1f%% of %.3f thread-seconds.",
+               scene.source.c_str(), scene.camera.width, scene.camera.height, scene.time, args.spp, args.max_depth,
+               run.engine.c_str(), count_of(static_cast<std::uint64_t>(s.threads), "thread").c_str(), s.wall_seconds,
+               run.build_seconds, (unsigned long long)s.primary_rays, (unsigned long long)s.reflection_rays,
+               (unsigned long long)s.refraction_rays, (unsigned long long)shadow.traced,
+               count_of(shadow.tests, "shadow test").c_str(), count_of(scene.lights.size(), "light").c_str(),
+               (unsigned long long)shadow.facing_away, (unsigned long long)shadow.occluded,
+               (unsigned long long)s.hits(), mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum,
+               100 * t.shadow / sum, 100 * t.shading / sum, t.total());
+  if (run.lvb) std::fprintf(out, " %s", lvb_summary(*run.lvb, s).c_str());
+  std::fprintf(out, " Wrote %s.\n", written.c_str());
   if (!run.debug_image.empty()) {
     const LightTestTotals& d = run.debug_totals;
-    std::printf("Light %d at primary hits: %llu of %llu tests culled (%llu wrong), in %llu pixels; wrote %s "
-                "(green: culled correctly, red: culled wrongly, grey: traced).\n",
-                args.lvb_debug_light, (unsigned long long)d.culled, (unsigned long long)d.tests,
-                (unsigned long long)d.wrong, (unsigned long long)d.pixels_culled, run.debug_image.string().c_str());
+    std::fprintf(out,
+                 "Light %d at primary hits: %llu of %llu tests culled (%llu wrong), in %llu pixels; wrote %s "
+                 "(green: culled correctly, red: culled wrongly, grey: traced).\n",
+                 args.lvb_debug_light, (unsigned long long)d.culled, (unsigned long long)d.tests,
+                 (unsigned long long)d.wrong, (unsigned long long)d.pixels_culled, run.debug_image.string().c_str());
   }
 }
 
 // The kd-tree render with LVB culling: bits computed here (or loaded with the tree from
-// --lvb-file), optionally verified ray by ray and compared with an unculled render.
+// --lvb-file). The timed render never verifies: --lvb-verify traces the culled tests in a
+// second pass, so that the shadow time is culling's own; --lvb-baseline renders again
+// without LVB for the time without it and the image comparison.
 void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& triangles, const KdTreeConfig& kd,
-                     const RenderOptions& options, const RenderArgs& args, LvbMode mode, LvbBounds bounds,
-                     EngineRun& run, ProgressBar& bar) {
+                     const RenderOptions& options, const RenderArgs& args, const RenderPlan& plan, EngineRun& run) {
   const std::vector<Vec3d> lights = scene.light_positions();
   LvbRun lvb;
-  lvb.mode = mode;
+  lvb.mode = plan.lvb_mode;
   lvb.verified = args.lvb_verify;
   KdTree built;
   LvbTable computed;
@@ -260,106 +329,113 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
   } else {
     built = KdTree::build(triangles, kd);
     run.build_seconds = built.stats().build_seconds;
-    LvbResult r = compute_lvb(built, lights, {bounds, LvbMethod::kHierarchical});
+    LvbResult r = compute_lvb(built, lights, {plan.lvb_bounds, LvbMethod::kHierarchical});
     lvb.preprocess_seconds = r.seconds;
-    lvb.bounds = bounds;
+    lvb.bounds = plan.lvb_bounds;
     computed = std::move(r.table);
   }
-  const LvbShadowPolicy policy(*tree, *table, mode, args.lvb_verify);
-  run.result = render(scene, *tree, options, policy, bar.callback());
-  lvb.counts = policy.counts();
+  const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
+  {
+    Progress progress("render kdtree, LVB " + std::string(to_string(plan.lvb_mode)));
+    const LvbShadowPolicy policy(*tree, *table, plan.lvb_mode, /*verify=*/false);
+    run.result = render(scene, *tree, options, policy, progress_of(progress));
+    lvb.counts = policy.counts();
+  }
+  if (args.lvb_verify) {
+    Progress progress("render kdtree, verifying LVB");
+    RenderOptions plain = options;
+    plain.light_map = -1;
+    const LvbShadowPolicy checking(*tree, *table, plan.lvb_mode, /*verify=*/true);
+    render(scene, *tree, plain, checking, progress_of(progress));
+    const std::vector<LvbLightCounts> checked = checking.counts();
+    for (std::size_t l = 0; l < checked.size(); ++l)
+      if (checked[l].culled != lvb.counts[l].culled)
+        throw std::runtime_error("the verifying render culled other tests than the timed one (a bug)");
+    lvb.counts = checked;
+  }
   if (args.lvb_baseline) {
-    const RenderResult off = render(scene, *tree, options);
+    Progress progress("render kdtree, LVB off");
+    const RenderResult off = render(scene, *tree, options, progress_of(progress));
     lvb.baseline = off.stats;
     lvb.identical_to_baseline = off.image.pixels == run.result.image.pixels;
   }
   run.lvb = std::move(lvb);
 }
 
-void run_render(const RenderArgs& args) {
-  if (args.engine != "kdtree" && args.engine != "embree" && args.engine != "both")
-    throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
-  const int threads = args.threads > 0 ? args.threads : tbb::info::default_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
-  const bool both = args.engine == "both";
-  const std::vector<std::string> engines = both ? std::vector<std::string>{"kdtree", "embree"}
-                                                : std::vector<std::string>{args.engine};
-  for (const std::string& e : engines) check_writable(engine_output(args.output, e, both));
+void run_render(const CLI::App& cmd, const RenderArgs& args) {
+  const RenderPlan plan = plan_render(cmd, args);
   const KdTreeConfig kd = kd_config(args.kd);  // unknown preset: error before loading
-  const LvbMode lvb_mode = parse_lvb_mode(args.lvb);
-  const LvbBounds lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
-  if (lvb_mode != LvbMode::kOff && args.engine != "kdtree")
-    throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
-  if (!args.lvb_file.empty() && lvb_mode == LvbMode::kOff) throw UsageError("--lvb-file: also give --lvb paper or exact");
-  if (args.lvb_debug_light >= 0 && args.engine != "kdtree")
-    throw UsageError("--lvb-debug-light: needs the kd-tree (--engine kdtree)");
-  if (!args.lvb_debug_image.empty() && args.lvb_debug_light < 0)
-    throw UsageError("--lvb-debug-image: also give --lvb-debug-light K");
-  if (args.lvb_debug_light >= 0) check_writable(debug_image_path(args));
+  WorkerThreads workers(args.threads);
+
+  // Every output is created (as a temporary file) before any work.
+  Outputs outputs;
+  std::vector<OutputFile*> images;
+  for (const std::string& e : plan.engines)
+    images.push_back(&outputs.add(e == "embree" && plan.both ? "-o (Embree's image)" : "-o",
+                                  engine_output(args.output, e, plan.both)));
+  OutputFile* debug_out = args.lvb_debug_light >= 0 ? &outputs.add("--lvb-debug-image", debug_image_path(args)) : nullptr;
+  OutputFile* json_out = args.json.empty() ? nullptr : &outputs.add("--json", args.json);
 
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
+  if (args.lvb_debug_light >= static_cast<int>(scene.lights.size()))
+    throw UsageError("--lvb-debug-light: " + std::to_string(args.lvb_debug_light) + " is not a light of " + scene.source +
+                     " (it has " + count_of(scene.lights.size(), "light") + ", numbered from 0)");
+  check_frame_fits(scene.camera, args, plan);
   const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
   RenderOptions options;
   options.spp = args.spp;
   options.max_depth = args.max_depth;
   options.tile_size = args.tile_size;
-  if (args.lvb_debug_light >= static_cast<int>(scene.lights.size()))
-    throw UsageError("--lvb-debug-light: " + std::to_string(args.lvb_debug_light) + " is not a light of " + scene.source +
-                     " (it has " + std::to_string(scene.lights.size()) + ", numbered from 0)");
   options.light_map = args.lvb_debug_light;
 
   std::vector<EngineRun> runs;
-  for (const std::string& e : engines) {
-    EngineRun& run = runs.emplace_back();
-    run.engine = e;
-    run.output = engine_output(args.output, e, both);
-    ProgressBar bar("render " + e);
-    if (e == "kdtree" && lvb_mode != LvbMode::kOff) {
-      render_with_lvb(scene, triangles, kd, options, args, lvb_mode, lvb_bounds, run, bar);
-    } else if (e == "kdtree") {
-      const KdTree tree = KdTree::build(triangles, kd);
-      run.build_seconds = tree.stats().build_seconds;
-      run.result = render(scene, tree, options, bar.callback());
-    } else {
-      const EmbreeScene embree(triangles, threads);
-      run.build_seconds = embree.build_seconds();
-      run.result = render(scene, embree, options, bar.callback());
+  workers.run([&] {
+    for (std::size_t i = 0; i < plan.engines.size(); ++i) {
+      const std::string& e = plan.engines[i];
+      EngineRun& run = runs.emplace_back();
+      run.engine = e;
+      run.output = images[i]->path();
+      if (e == "kdtree" && plan.lvb_mode != LvbMode::kOff) {
+        render_with_lvb(scene, triangles, kd, options, args, plan, run);
+      } else {
+        Progress progress("render " + e);
+        const auto update = [&progress](std::size_t done, std::size_t total) { progress.update(done, total); };
+        if (e == "kdtree") {
+          const KdTree tree = KdTree::build(triangles, kd);
+          run.build_seconds = tree.stats().build_seconds;
+          run.result = render(scene, tree, options, update);
+        } else {
+          const EmbreeScene embree(triangles, workers.count());
+          run.build_seconds = embree.build_seconds();
+          run.result = render(scene, embree, options, update);
+        }
+      }
+      run.png = to_srgb8(run.result.image, plan.encoding.exposure);
+      images[i]->write(plan.encoding.format == ImageFormat::kPng ? encode_png(run.png)
+                                                                 : encode_image(run.result.image, plan.encoding));
+      if (!run.result.light_map.empty()) {
+        run.debug_image = debug_out->path();
+        run.debug_light = args.lvb_debug_light;
+        run.debug_totals = light_test_totals(run.result.light_map);
+        debug_out->write(encode_png(light_test_map_image(run.png, run.result.light_map)));
+      }
     }
-    run.png = to_srgb8(run.result.image);
-    write_png(run.output, run.png);
-    if (!run.result.light_map.empty()) {
-      run.debug_image = debug_image_path(args);
-      run.debug_light = args.lvb_debug_light;
-      run.debug_totals = light_test_totals(run.result.light_map);
-      write_png(run.debug_image, light_test_map_image(run.png, run.result.light_map));
-    }
-  }
+  });
 
-  if (!args.quiet) {
-    for (const EngineRun& run : runs) print_summary(run, scene, args);
-    if (both) {
-      const PhaseTimes& a = runs[0].result.stats.times;
-      const PhaseTimes& b = runs[1].result.stats.times;
-      const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
-      std::printf("kdtree / embree time: primary %.2f, secondary %.2f, shadow %.2f, wall %.2f; PSNR %.1f dB.\n",
-                  ratio(a.primary, b.primary), ratio(a.secondary, b.secondary), ratio(a.shadow, b.shadow),
-                  ratio(runs[0].result.stats.wall_seconds, runs[1].result.stats.wall_seconds),
-                  psnr(runs[0].png, runs[1].png));
-    }
-  }
-
-  if (!args.json.empty()) {
-    nlohmann::json j = {{"scene", scene.source}, {"time", scene.time}, {"width", scene.camera.width},
-                        {"height", scene.camera.height}, {"spp", args.spp}, {"max_depth", args.max_depth},
-                        {"tile_size", args.tile_size}, {"threads", threads}, {"triangles", scene.triangles.size()},
-                        {"lights", scene.lights.size()}, {"kd_preset", args.kd.preset}};
+  const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
+  if (json_out) {
+    nlohmann::json j = json_document("lvbrt.render", 1);
+    j.update({{"scene", scene.source}, {"time", scene.time}, {"width", scene.camera.width},
+              {"height", scene.camera.height}, {"spp", args.spp}, {"max_depth", args.max_depth},
+              {"tile_size", args.tile_size}, {"threads", workers.count()}, {"triangles", scene.triangles.size()},
+              {"lights", scene.lights.size()}, {"kd_preset", args.kd.preset},
+              {"image_format", to_string(plan.encoding.format)}, {"exposure", plan.encoding.exposure}});
     j["renders"] = nlohmann::json::array();
     for (const EngineRun& run : runs) j["renders"].push_back(run_json(run, scene));
-    if (both) {
+    if (plan.both) {
       const RenderStats& a = runs[0].result.stats;
       const RenderStats& b = runs[1].result.stats;
-      const auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
       j["comparison"] = {{"psnr_db", psnr(runs[0].png, runs[1].png)},
                          {"time_ratio_kdtree_over_embree",
                           {{"primary", ratio(a.times.primary, b.times.primary)},
@@ -367,9 +443,23 @@ void run_render(const RenderArgs& args) {
                            {"shadow", ratio(a.times.shadow, b.times.shadow)},
                            {"wall", ratio(a.wall_seconds, b.wall_seconds)}}}};
     }
-    std::ofstream out(args.json);
-    if (!out) throw UsageError("--json: cannot write '" + args.json + "'");
-    out << j.dump(2) << '\n';
+    json_out->write(j.dump(2) + "\n");
+  }
+  outputs.commit_all();
+
+  if (quiet()) return;
+  std::FILE* report = outputs.report();
+  for (const EngineRun& run : runs) {
+    std::string written = run.output == "-" ? "the image to standard output" : run.output.string();
+    if (json_out && &run == &runs.back()) written += std::string(" and ") + (args.json == "-" ? "the statistics to standard output" : args.json);
+    print_summary(report, run, scene, args, written);
+  }
+  if (plan.both) {
+    const PhaseTimes& a = runs[0].result.stats.times;
+    const PhaseTimes& b = runs[1].result.stats.times;
+    std::fprintf(report, "kdtree / embree time: primary %.2f, secondary %.2f, shadow %.2f, wall %.2f; PSNR %.1f dB.\n",
+                 ratio(a.primary, b.primary), ratio(a.secondary, b.secondary), ratio(a.shadow, b.shadow),
+                 ratio(runs[0].result.stats.wall_seconds, runs[1].result.stats.wall_seconds), psnr(runs[0].png, runs[1].png));
   }
 }
 
@@ -377,34 +467,42 @@ void run_render(const RenderArgs& args) {
 
 void register_render(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene to PNG with the Whitted ray tracer");
+  CLI::App* cmd = app.add_subcommand("render", "Render a scene with the Whitted ray tracer");
   add_scene_options(*cmd, args->scene);
   add_kd_options(*cmd, args->kd);
-  cmd->add_option("-o,--output", args->output, "Output PNG (with --engine both, Embree's goes to NAME.embree.png)")
+  cmd->add_option("-o,--output", args->output,
+                  "Output image: .png (8-bit sRGB), .exr (linear OpenEXR) or .pfm (linear float); - for a PNG on "
+                  "stdout. With --engine both, Embree's goes to NAME.embree.EXT")
       ->required();
+  cmd->add_option("--exposure", args->exposure, "PNG: scale the linear values by 2^EV before the sRGB curve")
+      ->capture_default_str();
+  cmd->add_option("--exr-pixel", args->exr_pixel, "OpenEXR pixels: half or float")
+      ->check(CLI::IsMember({"half", "float"}))
+      ->capture_default_str();
   cmd->add_option("--engine", args->engine, "Ray engine: kdtree, embree, or both (renders twice, compares)")
       ->capture_default_str();
   cmd->add_option("--spp", args->spp, "Samples per pixel, stratified on a fixed pattern")
       ->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--max-depth", args->max_depth, "Reflection/refraction bounces")
       ->check(CLI::Range(0, 64))->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--threads", args->threads, "Worker threads, used as given (default: all cores)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_option("--tile-size", args->tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096))->capture_default_str();
-  cmd->add_option("--json", args->json, "Write statistics as JSON to FILE");
-  cmd->add_flag("--quiet,-q", args->quiet, "Do not print the summary");
+  cmd->add_option("--json", args->json, "Write statistics as JSON to FILE (- for stdout)");
   auto* lvb = cmd->add_option_group("LVB", "Light visibility bit shadow-test culling (docs/lvb.md)");
   lvb->add_option("--lvb", args->lvb, "off, paper (bit 0 skips the shadow ray) or exact (bit 0 tests the leaf's own triangles)")
       ->check(CLI::IsMember({"off", "paper", "exact"}))->capture_default_str();
   lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");
-  lvb->add_flag("--lvb-verify", args->lvb_verify, "Also trace every culled shadow ray and count wrong culls per light");
+  lvb->add_flag("--lvb-verify", args->lvb_verify,
+                "Also trace every culled shadow ray in full (a second pass) and count wrong culls per light");
   lvb->add_flag("--lvb-baseline", args->lvb_baseline, "Also render with --lvb off: shadow time without LVB, image identity");
   lvb->add_option("--lvb-debug-light", args->lvb_debug_light,
                   "Also write a picture of light K's tests at primary hits: green culled, red culled wrongly (checked by a full ray), grey traced")
       ->check(CLI::NonNegativeNumber);
-  lvb->add_option("--lvb-debug-image", args->lvb_debug_image, "File for --lvb-debug-light's picture (default OUT.lvb-lightK.png)");
-  cmd->callback([args] { run_render(*args); });
+  lvb->add_option("--lvb-debug-image", args->lvb_debug_image, "PNG for --lvb-debug-light's picture (default OUT.lvb-lightK.png)");
+  cmd->callback([args, cmd] { run_render(*cmd, *args); });
 }
 
 }  // namespace lvbrt::cli

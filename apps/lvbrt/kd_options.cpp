@@ -17,6 +17,13 @@ void add_kd_options(CLI::App& cmd, KdArgs& args) {
   group->add_option("--kd-bad-refines", args.bad_refine_limit, "Tolerated non-improving splits per path")->check(CLI::Range(0, 64));
 }
 
+const std::vector<std::string>& kd_option_names() {
+  static const std::vector<std::string> names{"--kd-preset",         "--kd-traversal-cost", "--kd-intersection-cost",
+                                              "--kd-empty-bonus",    "--kd-max-depth",      "--kd-depth-base",
+                                              "--kd-leaf-triangles", "--kd-max-leaf-triangles", "--kd-bad-refines"};
+  return names;
+}
+
 KdTreeConfig kd_config(const KdArgs& args) {
   KdTreeConfig c = kdtree_preset(args.preset);
   if (args.traversal_cost) c.traversal_cost = *args.traversal_cost;

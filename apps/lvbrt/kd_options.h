@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -17,6 +18,9 @@ struct KdArgs {
 };
 
 void add_kd_options(CLI::App& cmd, KdArgs& args);
+
+/// The options add_kd_options adds, for refusing them where no kd-tree is built.
+const std::vector<std::string>& kd_option_names();
 
 /// The preset with the overrides applied; throws InputError for an unknown preset.
 KdTreeConfig kd_config(const KdArgs& args);

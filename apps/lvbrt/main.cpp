@@ -2,13 +2,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
 #include "commands.h"
-#include "lvbrt/base/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"lvbrt: ray tracing with LVB (light visibility bit) shadow-test culling"};
-  app.set_version_flag("--version", std::string("lvbrt ") + lvbrt::kVersion);
+  app.set_version_flag("--version", [] { return lvbrt::cli::version_text(); });
   app.require_subcommand(1);
   app.fallthrough(false);
   lvbrt::cli::register_info(app);

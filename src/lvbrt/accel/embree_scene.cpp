@@ -108,4 +108,12 @@ void EmbreeScene::occluded(std::span<const Ray> rays, std::span<std::uint8_t> bl
   });
 }
 
+std::string embree_version() {
+  RTCDevice device = rtcNewDevice("verbose=0");
+  if (!device) return "unknown";
+  const auto v = static_cast<long>(rtcGetDeviceProperty(device, RTC_DEVICE_PROPERTY_VERSION));  // 31305: 3.13.5
+  rtcReleaseDevice(device);
+  return std::to_string(v / 10000) + "." + std::to_string(v / 100 % 100) + "." + std::to_string(v % 100);
+}
+
 }  // namespace lvbrt

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/geometry/ray.h"
@@ -35,5 +36,8 @@ class EmbreeScene {
   std::unique_ptr<Impl> impl_;
   double build_seconds_ = 0;
 };
+
+/// The version of the Embree library loaded at run time, e.g. "3.13.5".
+std::string embree_version();
 
 }  // namespace lvbrt

@@ -17,7 +17,11 @@ namespace lvbrt {
 namespace fs = std::filesystem;
 
 OutputError::OutputError(std::string path, const std::string& reason)
-    : std::runtime_error("cannot write '" + path + "': " + reason), path_(std::move(path)), reason_(reason) {}
+    : std::runtime_error((path == OutputFile::kStdout ? std::string("cannot write to standard output")
+                                                      : "cannot write '" + path + "'") +
+                         ": " + reason),
+      path_(std::move(path)),
+      reason_(reason) {}
 
 namespace {
 

@@ -20,7 +20,8 @@
 
 namespace lvbrt {
 
-/// An output that could not be created or written; what() is "cannot write 'PATH': REASON".
+/// An output that could not be created or written; what() is "cannot write 'PATH': REASON"
+/// ("cannot write to standard output: REASON" for "-").
 class OutputError : public std::runtime_error {
  public:
   OutputError(std::string path, const std::string& reason);

@@ -1,0 +1,45 @@
+#pragma once
+// Progress of long work on stderr. On a terminal: one bar, redrawn when the percentage
+// changes and erased at the end. Otherwise (logs, pipes): a line at most every
+// kLogInterval seconds, the first after that long, so short runs print nothing. Both show
+// the estimated time left. Nothing with --quiet. Every subcommand with long work uses this.
+
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+namespace lvbrt::cli {
+
+class Progress {
+ public:
+  /// Seconds between lines without a terminal ($LVBRT_PROGRESS_INTERVAL overrides it, for
+  /// tests and for logs that want more or fewer lines).
+  static constexpr double kLogInterval = 5.0;
+
+  /// `label` starts each line, e.g. "render kdtree".
+  explicit Progress(std::string label);
+  ~Progress();  // erases the bar
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  /// `done` of `total` units; callable from any thread.
+  void update(std::uint64_t done, std::uint64_t total);
+
+  /// Erases the bar and stops: call before printing a report (the destructor calls it).
+  void finish();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  bool terminal_ = false;
+  bool enabled_ = false;
+  double interval_ = kLogInterval;
+  Clock::time_point start_;
+  Clock::time_point last_line_;
+  int last_percent_ = -1;
+  bool drawn_ = false;
+  std::mutex mutex_;
+};
+
+}  // namespace lvbrt::cli
