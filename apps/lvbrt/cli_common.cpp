@@ -127,12 +127,7 @@ void check_numbers(CLI::App& app) {
         [type](std::string& text) -> std::string {
           if (type == "FLOAT") {
             double v = 0;
-            switch (parse_double(text, v)) {
-              case NumberStatus::kOk: return {};
-              case NumberStatus::kNotANumber: return "expected a number, got " + quote_text(text);
-              case NumberStatus::kOutOfRange: return "number out of range " + quote_text(text);
-              case NumberStatus::kNonFinite: return "expected a finite number, got " + quote_text(text);
-            }
+            return number_problem(parse_double(text, v), text);
           }
           std::string_view digits = text;
           if (digits.size() > 1 && digits[0] == '+') digits.remove_prefix(1);
@@ -140,8 +135,8 @@ void check_numbers(CLI::App& app) {
           const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
           const bool whole = !digits.empty() && ptr == digits.data() + digits.size();
           if (ec == std::errc::result_out_of_range && whole) return "integer out of range " + quote_text(text);
-          if (ec != std::errc() || !whole) return "expected an integer, got " + quote_text(text);
-          if (type == "UINT" && v < 0) return "expected a non-negative integer, got " + quote_text(text);
+          if (ec != std::errc() || !whole) return "expected an integer, found " + quote_text(text);
+          if (type == "UINT" && v < 0) return "expected a non-negative integer, found " + quote_text(text);
           return {};
         },
         ""));

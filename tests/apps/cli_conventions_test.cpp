@@ -74,14 +74,14 @@ TEST(CliOptions, NumbersMustBeFiniteAndWellFormed) {
     const char* message;
   };
   const Case cases[] = {
-      {"info builtin:city -t nan", "--time: expected a finite number, got 'nan'"},
-      {"info builtin:city --time inf", "--time: expected a finite number, got 'inf'"},
-      {"info builtin:city --fov nan", "--fov: expected a finite number, got 'nan'"},
-      {"info builtin:city --width abc", "--width: expected an integer, got 'abc'"},
-      {"info builtin:city --width 1.5", "--width: expected an integer, got '1.5'"},
-      {"info builtin:city --accel --kd-empty-bonus nan", "--kd-empty-bonus: expected a finite number, got 'nan'"},
+      {"info builtin:city -t nan", "--time: non-finite number 'nan'"},
+      {"info builtin:city --time inf", "--time: non-finite number 'inf'"},
+      {"info builtin:city --fov nan", "--fov: non-finite number 'nan'"},
+      {"info builtin:city --width abc", "--width: expected an integer, found 'abc'"},
+      {"info builtin:city --width 1.5", "--width: expected an integer, found '1.5'"},
+      {"info builtin:city --accel --kd-empty-bonus nan", "--kd-empty-bonus: non-finite number 'nan'"},
       {"info builtin:city --accel --kd-traversal-cost 1e999", "--kd-traversal-cost: number out of range '1e999'"},
-      {"sim-mem --synthetic stream --count -5", "--count: expected a non-negative integer, got '-5'"},
+      {"sim-mem --synthetic stream --count -5", "--count: expected a non-negative integer, found '-5'"},
       {"sim-mem --synthetic stream --count 99999999999999999999999", "--count: integer out of range"},
   };
   for (const Case& c : cases) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <system_error>
 
+#include "lvbrt/base/error.h"
+
 namespace lvbrt {
 
 NumberStatus parse_double(std::string_view text, double& value) {
@@ -17,6 +19,16 @@ NumberStatus parse_double(std::string_view text, double& value) {
   if (!std::isfinite(v)) return NumberStatus::kNonFinite;
   value = v;
   return NumberStatus::kOk;
+}
+
+std::string number_problem(NumberStatus status, std::string_view text) {
+  switch (status) {
+    case NumberStatus::kOk: return {};
+    case NumberStatus::kNotANumber: return "expected a number, found " + quote_text(text);
+    case NumberStatus::kOutOfRange: return "number out of range " + quote_text(text);
+    case NumberStatus::kNonFinite: return "non-finite number " + quote_text(text);
+  }
+  return "bad number " + quote_text(text);
 }
 
 }  // namespace lvbrt

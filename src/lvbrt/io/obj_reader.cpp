@@ -21,6 +21,7 @@
 #include "lvbrt/base/file_bytes.h"
 #include "lvbrt/base/parse_number.h"
 #include "lvbrt/io/image_reader.h"
+#include "lvbrt/io/text_lines.h"
 
 namespace lvbrt {
 namespace {
@@ -33,19 +34,6 @@ constexpr std::array<std::string_view, 26> kIgnoredStatements{
     "vp",  "cstype", "deg",    "bmat",   "step",     "curv",     "curv2", "surf",  "parm",
     "trim", "hole",  "scrv",   "sp",     "end",      "con",      "mg",    "lod",   "usemap",
     "maplib", "bevel", "c_interp", "d_interp", "ctech", "stech", "shadow_obj", "trace_obj"};
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-void split(std::string_view line, std::vector<std::string_view>& tokens) {
-  tokens.clear();
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-}
 
 Rgb rgb_of(const tinyobj::real_t c[3]) { return {float(c[0]), float(c[1]), float(c[2])}; }
 
@@ -89,14 +77,14 @@ class ObjParser {
     std::vector<std::string_view> tokens;
     std::string joined;  // a statement continued with '\' over several lines
     std::size_t pos = 0;
-    int next_line = 1;
+    int next_number = 1;  // of the next physical line
     while (pos < bytes.size()) {
-      line_ = next_line;
-      std::string_view text = next_physical_line(bytes, pos, next_line);
+      line_ = next_number;
+      std::string_view text = next_physical_line(bytes, pos, next_number);
       if (!text.empty() && text.back() == '\\') {
         joined.assign(text.substr(0, text.size() - 1));
         while (pos < bytes.size()) {
-          const std::string_view more = next_physical_line(bytes, pos, next_line);
+          const std::string_view more = next_physical_line(bytes, pos, next_number);
           const bool continues = !more.empty() && more.back() == '\\';
           joined += ' ';
           joined += continues ? more.substr(0, more.size() - 1) : more;
@@ -105,7 +93,7 @@ class ObjParser {
         text = joined;
       }
       text = text.substr(0, text.find('#'));
-      split(text, tokens);
+      split_blanks(text, tokens);
       if (!tokens.empty()) statement(tokens);
     }
     finish();
@@ -113,12 +101,9 @@ class ObjParser {
 
  private:
   // The line at `pos` without its end of line ('\n', and a '\r' before it); advances pos.
-  static std::string_view next_physical_line(std::string_view bytes, std::size_t& pos, int& next_line) {
-    const std::size_t nl = bytes.find('\n', pos);
-    const std::size_t stop = nl == std::string_view::npos ? bytes.size() : nl;
-    std::string_view text = bytes.substr(pos, stop - pos);
-    pos = stop == bytes.size() ? stop : stop + 1;
-    ++next_line;
+  static std::string_view next_physical_line(std::string_view bytes, std::size_t& pos, int& line_count) {
+    std::string_view text = next_line(bytes, pos);
+    ++line_count;
     if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
     return text;
   }
@@ -170,12 +155,8 @@ class ObjParser {
 
   double number(std::string_view token) const {
     double value = 0;
-    switch (parse_double(token, value)) {
-      case NumberStatus::kOk: break;
-      case NumberStatus::kNotANumber: fail("expected a number, found " + quote_text(token));
-      case NumberStatus::kOutOfRange: fail("number out of range " + quote_text(token));
-      case NumberStatus::kNonFinite: fail("non-finite number " + quote_text(token));
-    }
+    const NumberStatus status = parse_double(token, value);
+    if (status != NumberStatus::kOk) fail(number_problem(status, token));
     return value;
   }
 

@@ -17,6 +17,7 @@
 
 #include "lvbrt/base/file_bytes.h"
 #include "lvbrt/base/parse_number.h"
+#include "lvbrt/io/text_lines.h"
 
 namespace lvbrt {
 namespace {
@@ -80,21 +81,7 @@ std::string number_text(double d) {
   return std::string(buf.data(), res.ptr);
 }
 
-constexpr bool is_blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
 constexpr bool is_space(char c) { return is_blank(c) || c == '\n'; }
-
-void split(std::string_view line, std::vector<std::string_view>& tokens) {
-  tokens.clear();
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-}
 
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& message) {
   throw InputError(FileLoc{file, line}, message);
@@ -120,10 +107,7 @@ class HeaderParser {
         if (line_ == 0) fail_at(file_, 1, "missing 'ply' magic");
         fail("missing end_header");
       }
-      const std::size_t nl = bytes_.find('\n', pos_);
-      const std::size_t stop = nl == std::string_view::npos ? bytes_.size() : nl;
-      split(bytes_.substr(pos_, stop - pos_), tok);  // a trailing '\r' is a blank: CRLF works
-      pos_ = stop == bytes_.size() ? stop : stop + 1;
+      split_blanks(next_line(bytes_, pos_), tok);  // a trailing '\r' is a blank: CRLF works
       ++line_;
       if (line_ == 1) {
         if (!bytes_.starts_with("ply") || tok.size() != 1 || tok[0] != "ply")
