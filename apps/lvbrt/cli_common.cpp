@@ -23,7 +23,7 @@
 namespace lvbrt::cli {
 namespace {
 
-bool g_quiet = false;
+const CLI::App* g_app = nullptr;  // for quiet(): the parsed command line
 
 // The largest image edge the options accept.
 constexpr int kMaxImageEdge = 65536;
@@ -201,7 +201,19 @@ int finish_stdout() {
 
 }  // namespace
 
-bool quiet() { return g_quiet; }
+bool quiet() {
+  // -q counts wherever it was given: before the subcommand or after it, also a subcommand's
+  // own --quiet flag.
+  for (const CLI::App* cmd = g_app; cmd != nullptr;) {
+    const CLI::Option* flag = cmd->get_option_no_throw("--quiet");
+    if (flag && flag->count() > 0) return true;
+    const std::vector<const CLI::App*> parsed = cmd->get_subcommands([](const CLI::App* s) { return s->parsed(); });
+    cmd = nullptr;
+    for (const CLI::App* sub : parsed)
+      if (!sub->get_name().empty()) cmd = sub;
+  }
+  return false;
+}
 
 std::string count_of(std::uint64_t n, std::string_view noun) {
   return std::to_string(n) + " " + std::string(noun) + (n == 1 ? "" : "s");
@@ -271,10 +283,12 @@ WorkerThreads::WorkerThreads(int requested)
 
 int run_main(CLI::App& app, int argc, char** argv) {
   add_help_command(app);
+  g_app = &app;
   const auto common = [](CLI::App& cmd) {
     check_numbers(cmd);
-    // Subcommands must not define their own -q: this one is what quiet() reads.
-    cmd.add_flag("-q,--quiet", g_quiet, "No progress output; warnings reduced to one line");
+    // A subcommand with its own --quiet keeps it; quiet() reads either.
+    if (!cmd.get_option_no_throw("--quiet") && !cmd.get_option_no_throw("-q"))
+      cmd.add_flag("-q,--quiet")->description("No progress output; warnings reduced to one line");
   };
   common(app);
   for_each_subcommand(app, common);
