@@ -59,10 +59,10 @@ void run_lvb(const LvbArgs& args) {
   if (args.json) {
     nlohmann::json j = json_document("lvbrt.lvb", 1);
     j.update({{"scene", scene.source}, {"bounds", to_string(bounds)}, {"kd_preset", args.kd.preset},
-                        {"triangles", scene.triangles.size()}, {"leaves", all}, {"nonempty_leaves", nonempty},
-                        {"lights", lights.size()}, {"margin", hier.margin}, {"memory_bytes", hier.table.memory_bytes()},
-                        {"kd_build_seconds", tree.stats().build_seconds},
-                        {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}});
+              {"triangles", scene.triangles.size()}, {"leaves", all}, {"nonempty_leaves", nonempty},
+              {"lights", lights.size()}, {"margin", hier.margin}, {"memory_bytes", hier.table.memory_bytes()},
+              {"kd_build_seconds", tree.stats().build_seconds},
+              {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}});
     for (std::size_t l = 0; l < lights.size(); ++l) {
       const LvbLightStats& s = hier.per_light[l];
       j["per_light"].push_back({{"light", l},
@@ -78,10 +78,10 @@ void run_lvb(const LvbArgs& args) {
     return;
   }
   std::fprintf(report, "%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %s; %s bounds\n",
-              scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty,
-              count_of(lights.size(), "light").c_str(), to_string(bounds));
+               scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty,
+               count_of(lights.size(), "light").c_str(), to_string(bounds));
   std::fprintf(report, "%5s %10s %9s %9s   %-27s %12s %s\n", "light", "culled", "/nonempty", "/all", "frustums 0/1/2/3",
-              "box tests", ref ? "candidates (reference)" : "");
+               "box tests", ref ? "candidates (reference)" : "");
   for (std::size_t l = 0; l < lights.size(); ++l) {
     const LvbLightStats& s = hier.per_light[l];
     char cases[64];
@@ -89,9 +89,9 @@ void run_lvb(const LvbArgs& args) {
                   (unsigned long long)s.frustum_cases[1], (unsigned long long)s.frustum_cases[2],
                   (unsigned long long)s.frustum_cases[3]);
     std::fprintf(report, "%5zu %10llu %8.2f%% %8.2f%%   %-27s %12llu", l, (unsigned long long)s.culled_leaves,
-                100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(nonempty, 1)),
-                100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(all, 1)), cases,
-                (unsigned long long)s.box_tests);
+                 100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(nonempty, 1)),
+                 100.0 * double(s.culled_leaves) / double(std::max<std::size_t>(all, 1)), cases,
+                 (unsigned long long)s.box_tests);
     if (ref) std::fprintf(report, " %llu", (unsigned long long)ref->per_light[l].candidates);
     std::fprintf(report, "\n");
   }

@@ -44,36 +44,36 @@ void print_text(const sim::MemoryConfig& cfg, const std::string& source, const s
   const nlohmann::json& s = run.stats;
   const sim::ReplayResult& r = run.result;
   os << "trace        " << source << "  (" << r.requests << " requests)\n"
-            << "simulated    " << r.core_cycles << " core cycles at " << cfg.core_mhz << " MHz = "
-            << fmt("%.3f us", static_cast<double>(r.end_ps) * 1e-6) << "; DRAM " << cfg.dram.channels << " ch at "
-            << cfg.dram_mhz << " MHz, " << cfg.dram.scheduler << "\n"
-            << "host         " << fmt("%.3f s, %.2f M requests/s", r.host_seconds, static_cast<double>(r.requests) / r.host_seconds / 1e6)
-            << "\n"
-            << "latency      " << fmt("mean %.1f, p99 %llu core cycles", s["requests"]["latency"]["mean"].get<double>(),
-                                      static_cast<unsigned long long>(s["requests"]["latency"]["p99"].get<std::uint64_t>()))
-            << "\n\ncache      accesses      hit%      merged      misses      stalls\n";
+     << "simulated    " << r.core_cycles << " core cycles at " << cfg.core_mhz << " MHz = "
+     << fmt("%.3f us", static_cast<double>(r.end_ps) * 1e-6) << "; DRAM " << cfg.dram.channels << " ch at "
+     << cfg.dram_mhz << " MHz, " << cfg.dram.scheduler << "\n"
+     << "host         " << fmt("%.3f s, %.2f M requests/s", r.host_seconds, static_cast<double>(r.requests) / r.host_seconds / 1e6)
+     << "\n"
+     << "latency      " << fmt("mean %.1f, p99 %llu core cycles", s["requests"]["latency"]["mean"].get<double>(),
+                               static_cast<unsigned long long>(s["requests"]["latency"]["p99"].get<std::uint64_t>()))
+     << "\n\ncache      accesses      hit%      merged      misses      stalls\n";
   for (const char* level : {"l1", "l2"})
     for (const auto& u : cfg.units) {
       const nlohmann::json& c = s[level][u.name];
       os << fmt("%-2s %-5s %11llu %8.2f%% %11llu %11llu %11llu\n", level, u.name.c_str(),
-                       static_cast<unsigned long long>(c["accesses"].get<std::uint64_t>()), 100.0 * c["hit_rate"].get<double>(),
-                       static_cast<unsigned long long>(c["merged_misses"].get<std::uint64_t>()),
-                       static_cast<unsigned long long>(c["misses"].get<std::uint64_t>()),
-                       static_cast<unsigned long long>(c["stalls"].get<std::uint64_t>()));
+                static_cast<unsigned long long>(c["accesses"].get<std::uint64_t>()), 100.0 * c["hit_rate"].get<double>(),
+                static_cast<unsigned long long>(c["merged_misses"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(c["misses"].get<std::uint64_t>()),
+                static_cast<unsigned long long>(c["stalls"].get<std::uint64_t>()));
     }
   os << "\ndram   reads   row hit  row miss  conflict       ACT       PRE     GB/s  bus%   lat mean  p99 (DRAM cycles)\n";
   for (std::uint32_t ch = 0; ch < cfg.dram.channels; ++ch) {
     const nlohmann::json& d = s["dram"]["ch" + std::to_string(ch)];
     auto u = [&](const char* k) { return static_cast<unsigned long long>(d[k].get<std::uint64_t>()); };
     os << fmt("ch%-2u %8llu %9llu %9llu %9llu %9llu %9llu %8.2f %5.1f %10.1f %4.0f\n", ch, u("reads"), u("row_hits"),
-                     u("row_misses"), u("row_conflicts"), u("activates"), u("precharges"), d["bandwidth_gbps"].get<double>(),
-                     100.0 * d["bus_utilization"].get<double>(), d["latency_mean_cycles"].get<double>(),
-                     d["latency_p99_cycles"].get<double>());
+              u("row_misses"), u("row_conflicts"), u("activates"), u("precharges"), d["bandwidth_gbps"].get<double>(),
+              100.0 * d["bus_utilization"].get<double>(), d["latency_mean_cycles"].get<double>(),
+              d["latency_p99_cycles"].get<double>());
   }
   const nlohmann::json& t = s["dram"]["total"];
   os << fmt("total %.2f GB/s, bus %.1f%%, latency mean %.1f p99 %.0f DRAM cycles\n", t["bandwidth_gbps"].get<double>(),
-                   100.0 * t["bus_utilization"].get<double>(), t["latency_mean_cycles"].get<double>(),
-                   t["latency_p99_cycles"].get<double>());
+            100.0 * t["bus_utilization"].get<double>(), t["latency_mean_cycles"].get<double>(),
+            t["latency_p99_cycles"].get<double>());
   if (out == stdout)
     write_stdout(os.str());
   else
@@ -121,7 +121,6 @@ void run(const SimMemArgs& a) {
       sim::write_trace_binary(save->stream(), trace);
     else
       sim::write_trace_text(save->stream(), trace);
-    outputs.commit_all();
   }
   if (trace.empty()) throw InputError(FileLoc{source, 0}, "trace has no entries");
   sim::ReplayOptions options;
@@ -142,6 +141,7 @@ void run(const SimMemArgs& a) {
     }
     current = nullptr;
   }
+  outputs.commit_all();  // the saved trace, once the run succeeded
   if (a.json) {
     nlohmann::json j = json_document("lvbrt.sim-mem", 1);
     j.update({{"trace", source},
