@@ -27,8 +27,8 @@ std::string duration_text(double seconds) {
 }  // namespace
 
 Progress::Progress(std::string label)
-    : label_(std::move(label)), terminal_(::isatty(STDERR_FILENO) == 1), enabled_(!quiet()), start_(Clock::now()),
-      last_line_(start_) {
+    : label_(std::move(label)), terminal_(::isatty(STDERR_FILENO) == 1), enabled_(!quiet()),
+      last_line_(Clock::now()) {
   if (const char* env = std::getenv("LVBRT_PROGRESS_INTERVAL")) {
     double v = 0;
     if (parse_double(env, v) == NumberStatus::kOk && v >= 0) interval_ = v;
@@ -49,9 +49,16 @@ void Progress::update(std::uint64_t done, std::uint64_t total) {
   const int percent = static_cast<int>(100 * done / total);
   const Clock::time_point now = Clock::now();
   const std::lock_guard lock(mutex_);
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const std::string eta = done > 0 && done < total
-                              ? ", " + duration_text(elapsed * double(total - done) / double(done)) + " left"
+  // The rate is measured from the first update, so that setup before the work (a kd-tree
+  // build) does not inflate the estimate.
+  if (!rate_started_) {
+    rate_started_ = true;
+    rate_start_ = now;
+    rate_done_ = done;
+  }
+  const double elapsed = std::chrono::duration<double>(now - rate_start_).count();
+  const std::string eta = done > rate_done_ && done < total && elapsed > 0
+                              ? ", " + duration_text(elapsed * double(total - done) / double(done - rate_done_)) + " left"
                               : "";
   if (terminal_) {
     if (percent == last_percent_) return;

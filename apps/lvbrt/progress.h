@@ -2,7 +2,8 @@
 // Progress of long work on stderr. On a terminal: one bar, redrawn when the percentage
 // changes and erased at the end. Otherwise (logs, pipes): a line at most every
 // kLogInterval seconds, the first after that long, so short runs print nothing. Both show
-// the estimated time left. Nothing with --quiet. Every subcommand with long work uses this.
+// the estimated time left (from the rate since the first update). Nothing with --quiet.
+// Every subcommand with long work uses this.
 
 #include <chrono>
 #include <cstdint>
@@ -35,8 +36,10 @@ class Progress {
   bool terminal_ = false;
   bool enabled_ = false;
   double interval_ = kLogInterval;
-  Clock::time_point start_;
-  Clock::time_point last_line_;
+  Clock::time_point last_line_;  // the last line printed (or the start)
+  bool rate_started_ = false;
+  Clock::time_point rate_start_;  // the first update, and the units done then
+  std::uint64_t rate_done_ = 0;
   int last_percent_ = -1;
   bool drawn_ = false;
   std::mutex mutex_;

@@ -38,23 +38,26 @@ const char* const kJsonRuns[][2] = {
 
 TEST(CliOutputs, AFailedWriteToStandardOutputIsAnError) {
   LVBRT_REQUIRE_CLI();
-  for (const auto& run : kJsonRuns) {
-    const CliRun r = run_shell("\"$LVBRT\" " + std::string(run[1]) + " >/dev/full");
-    EXPECT_EQ(r.status, 1) << run[1];
-    EXPECT_EQ(r.err, "lvbrt: error: cannot write to standard output: No space left on device\n") << run[1];
+  // JSON written at once, JSON larger than stdio's buffer, text reports.
+  for (const char* args : {"info builtin:cornell --json", "sim-mem --synthetic stream --count 64 --json",
+                           "render builtin:cornell --width 8 --height 8 -o /dev/null --json -", "info builtin:cornell",
+                           "sim-mem --synthetic stream --count 64"}) {
+    const CliRun r = run_shell("\"$LVBRT\" " + std::string(args) + " >/dev/full");
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.err.find("lvbrt: error: cannot write to standard output: "), std::string::npos) << args << r.err;
   }
-  const CliRun text = run_shell("\"$LVBRT\" info builtin:city >/dev/full");
-  EXPECT_EQ(text.status, 1);
+  const CliRun json = run_shell("\"$LVBRT\" sim-mem --synthetic stream --count 64 --json >/dev/full");
+  EXPECT_EQ(json.err, "lvbrt: error: cannot write to standard output: No space left on device\n");
 }
 
 TEST(CliOutputs, SavedFilesAreCompleteOrAbsent) {
   LVBRT_REQUIRE_CLI();
   const auto dir = fresh_folder("cli_save_full");
   // lvb --save and sim-mem --save write through the same checked path as render's outputs.
-  const CliRun lvb = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" lvb builtin:city --save city.lvb");
+  const CliRun lvb = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" lvb builtin:cornell --save c.lvb");
   EXPECT_EQ(lvb.status, 1) << lvb.err;
-  EXPECT_EQ(lvb.err, "lvbrt: error: cannot write 'city.lvb': File too large\n");
-  const CliRun sim = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" sim-mem --synthetic random --count 100000 --save t.bin");
+  EXPECT_EQ(lvb.err, "lvbrt: error: cannot write 'c.lvb': File too large\n");
+  const CliRun sim = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" sim-mem --synthetic random --count 2000 --save t.bin");
   EXPECT_EQ(sim.status, 1) << sim.err;
   EXPECT_EQ(sim.err, "lvbrt: error: cannot write 't.bin': File too large\n");
   EXPECT_TRUE(folder_names(dir).empty());
@@ -135,11 +138,14 @@ TEST(CliOptions, SceneOptionsTheFormatCannotUseAreRefused) {
 
 TEST(CliOptions, QuietWorksOnEverySubcommand) {
   LVBRT_REQUIRE_CLI();
-  for (const auto& run : kJsonRuns) {
-    const CliRun r = lvbrt(std::string(run[1]) + " -q");
-    EXPECT_EQ(r.status, 0) << run[1] << "\n" << r.err;
-    EXPECT_EQ(r.err, "") << run[1];
+  // Every subcommand accepts -q (CliVersion.* runs each with it; render's progress:
+  // RenderProgress.*).
+  for (const char* sub : {"info", "render", "lvb", "bench", "bench accel", "bench lvb", "sim-mem", "help"}) {
+    const CliRun r = lvbrt(std::string(sub) + " -q --help");
+    EXPECT_EQ(r.status, 0) << sub << "\n" << r.err;
+    EXPECT_NE(r.out.find("-q,--quiet"), std::string::npos) << sub;
   }
+  EXPECT_EQ(lvbrt("-q info builtin:cornell --json").status, 0);
   // Warnings shrink to one line.
   const auto dir = fresh_folder("cli_quiet");
   std::ofstream(dir / "empty.obj") << "# no faces\n";
@@ -183,9 +189,11 @@ TEST(CliVersion, VersionAndEveryJsonNameTheCommit) {
       << version.out;
   if (commit != "unknown" && std::system(("git -C '" LVBRT_SOURCE_DIR "' cat-file -e " + commit.substr(0, 12) + " 2>/dev/null").c_str()) != 0)
     ADD_FAILURE() << "commit " << commit << " is not in the repository";
+  // Quietly: -q leaves stderr empty on every subcommand.
   for (const auto& run : kJsonRuns) {
-    const CliRun r = lvbrt(run[1]);
+    const CliRun r = lvbrt(std::string(run[1]) + " -q");
     ASSERT_EQ(r.status, 0) << run[1] << "\n" << r.err;
+    EXPECT_EQ(r.err, "") << run[1];
     const nlohmann::json j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j["schema"]["name"], run[0]);
     EXPECT_EQ(j["schema"]["version"], 1);
@@ -194,12 +202,15 @@ TEST(CliVersion, VersionAndEveryJsonNameTheCommit) {
   }
 }
 
-TEST(CliVersion, BenchmarksRecordTheMachineAndTheBuild) {
+TEST(CliVersion, BenchmarksRecordTheMachineTheBuildAndTheThreads) {
   LVBRT_REQUIRE_CLI();
+  const int n = static_cast<int>(std::thread::hardware_concurrency()) + 1;  // more than the cores
   for (const auto& run : {kJsonRuns[2], kJsonRuns[3]}) {
-    const CliRun r = lvbrt(run[1]);
+    const CliRun r = lvbrt(std::string(run[1]) + " --threads " + std::to_string(n));
     ASSERT_EQ(r.status, 0) << r.err;
-    const nlohmann::json host = nlohmann::json::parse(r.out)["host"];
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["threads"], n) << run[0];
+    const nlohmann::json& host = j["host"];
     EXPECT_FALSE(host["cpu_model"].get<std::string>().empty());
     EXPECT_EQ(host["logical_cpus"], std::thread::hardware_concurrency());
     EXPECT_GE(host["usable_cpus"].get<int>(), 1);
@@ -207,10 +218,6 @@ TEST(CliVersion, BenchmarksRecordTheMachineAndTheBuild) {
     EXPECT_EQ(host["embree"].get<std::string>().substr(0, 2), "3.");
     EXPECT_FALSE(host["tbb"].get<std::string>().empty());
   }
-  const int n = static_cast<int>(std::thread::hardware_concurrency()) + 1;
-  const CliRun threads = lvbrt(std::string(kJsonRuns[2][1]) + " --threads " + std::to_string(n));
-  ASSERT_EQ(threads.status, 0) << threads.err;
-  EXPECT_EQ(nlohmann::json::parse(threads.out)["threads"], n);
 }
 
 TEST(CliDemo, TheReadmesFirstCommandRendersTheCityWithCullingCheckedAndTimed) {

@@ -141,10 +141,11 @@ std::string quoted_path(const std::filesystem::path& p) { return "'" + p.string(
 
 TEST(RenderOutputs, AFullDiskFailsTheRunAndLeavesNoFile) {
   LVBRT_REQUIRE_CLI();
-  // RLIMIT_FSIZE (ulimit -f, 1 KiB blocks) stands in for a full disk: writes past 16 KiB fail.
+  // RLIMIT_FSIZE (ulimit -f, 1 KiB blocks) stands in for a full disk: writes past 4 KiB fail
+  // (the PNG is about 17 KiB).
   const auto dir = fresh_folder("render_full");
-  const CliRun r = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 16 && \"$LVBRT\" render builtin:city "
-                             "-o big.png --width 640 --height 360 --json big.json");
+  const CliRun r = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" render builtin:city "
+                             "-o big.png --width 160 --height 90 --json big.json -q");
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_EQ(r.err, "lvbrt: error: cannot write 'big.png': File too large\n");
   EXPECT_EQ(r.out.find("Wrote"), std::string::npos) << r.out;
@@ -393,7 +394,7 @@ TEST(RenderSummary, SaysWhatCullingDid) {
 TEST(RenderProgress, LinesWithoutATerminalAndNoneWhenQuiet) {
   LVBRT_REQUIRE_CLI();
   const auto dir = fresh_folder("render_progress");
-  const std::string render = "\"$LVBRT\" render builtin:city --width 480 --height 270 --threads 1 -o " + quoted_path(dir / "a.png");
+  const std::string render = "\"$LVBRT\" render builtin:city --width 160 --height 90 --threads 1 -o " + quoted_path(dir / "a.png");
   const CliRun r = run_shell("LVBRT_PROGRESS_INTERVAL=0.02 " + render);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("render kdtree: "), std::string::npos) << r.err;
