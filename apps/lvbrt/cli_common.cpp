@@ -69,32 +69,6 @@ void check_scene_options(const SceneArgs& args, SceneFormat format) {
     throw UsageError("--texture-path: " + what + " use no texture files");
 }
 
-// One of --width/--height keeps the camera's aspect ratio; both set both.
-void apply_image_size(const SceneArgs& args, Camera& cam) {
-  if (args.width && args.height) {
-    cam.width = *args.width;
-    cam.height = *args.height;
-    return;
-  }
-  if (!args.width && !args.height) return;
-  const bool width_given = args.width.has_value();
-  const double given = width_given ? *args.width : *args.height;
-  const double ratio = width_given ? double(cam.height) / cam.width : double(cam.width) / cam.height;
-  const long derived = std::max(1L, std::lround(given * ratio));
-  if (derived > kMaxImageEdge)
-    throw UsageError(std::string(width_given ? "--width " : "--height ") + std::to_string(int(given)) + ": keeping the camera's " +
-                     std::to_string(cam.width) + "x" + std::to_string(cam.height) + " aspect ratio makes the " +
-                     (width_given ? "height " : "width ") + std::to_string(derived) + ", more than " +
-                     std::to_string(kMaxImageEdge) + "; give both --width and --height");
-  if (width_given) {
-    cam.width = *args.width;
-    cam.height = static_cast<int>(derived);
-  } else {
-    cam.height = *args.height;
-    cam.width = static_cast<int>(derived);
-  }
-}
-
 void print_warnings(const Diagnostics& diagnostics, const std::string& source) {
   if (diagnostics.empty()) return;
   if (!quiet()) return diagnostics.print(std::cerr);
@@ -240,6 +214,31 @@ void add_scene_options(CLI::App& cmd, SceneArgs& args) {
       ->check(CLI::Range(1, kMaxImageEdge));
 }
 
+void apply_image_size(const SceneArgs& args, const std::string& whose, int max_edge, int& width, int& height) {
+  if (args.width && args.height) {
+    width = *args.width;
+    height = *args.height;
+    return;
+  }
+  if (!args.width && !args.height) return;
+  const bool width_given = args.width.has_value();
+  const double given = width_given ? *args.width : *args.height;
+  const double ratio = width_given ? double(height) / width : double(width) / height;
+  const long derived = std::max(1L, std::lround(given * ratio));
+  if (derived > max_edge)
+    throw UsageError(std::string(width_given ? "--width " : "--height ") + std::to_string(int(given)) + ": keeping " + whose +
+                     " " + std::to_string(width) + "x" + std::to_string(height) + " aspect ratio makes the " +
+                     (width_given ? "height " : "width ") + std::to_string(derived) + ", more than " +
+                     std::to_string(max_edge) + "; give both --width and --height");
+  if (width_given) {
+    width = *args.width;
+    height = static_cast<int>(derived);
+  } else {
+    height = *args.height;
+    width = static_cast<int>(derived);
+  }
+}
+
 LoadedScene load(const SceneArgs& args) {
   check_scene_options(args, scene_format_of(args.scene));
   LoadOptions options;
@@ -265,7 +264,7 @@ LoadedScene load(const SceneArgs& args) {
   if (at) cam.at = *at;
   if (up) cam.up = *up;
   if (args.fov) cam.fov_y_deg = *args.fov;
-  apply_image_size(args, cam);
+  apply_image_size(args, "the camera's", kMaxImageEdge, cam.width, cam.height);
   if (length(cam.at - cam.from) == 0) throw UsageError("--from/--at: the eye and the target coincide");
   if (length(cross(cam.at - cam.from, cam.up)) == 0) throw UsageError("--up: parallel to the view direction");
   return out;

@@ -63,6 +63,11 @@ struct LoadedScene {
   Diagnostics diagnostics;
 };
 
+/// One of --width/--height keeps the aspect ratio of `width` x `height` (rounded, at least 1);
+/// both set both; neither leaves them. Throws UsageError when the derived edge passes
+/// `max_edge`; `whose` names the ratio kept in the message ("the camera's").
+void apply_image_size(const SceneArgs& args, const std::string& whose, int max_edge, int& width, int& height);
+
 /// Loads, applies camera overrides (one of --width/--height keeps the camera's aspect ratio)
 /// and prints warnings to stderr. Throws InputError/UsageError, also for scene options the
 /// scene's format has no use for (--detail outside AFF, --tessellation on PLY/OBJ,

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 
@@ -46,6 +47,7 @@ void Progress::finish() {
 
 void Progress::update(std::uint64_t done, std::uint64_t total) {
   if (!enabled_ || total == 0) return;
+  done = std::min(done, total);  // a total that is an estimate (lvbrt sim's rays) may be passed
   const int percent = static_cast<int>(100 * done / total);
   const Clock::time_point now = Clock::now();
   const std::lock_guard lock(mutex_);

@@ -24,7 +24,8 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
 
-  /// `done` of `total` units; callable from any thread.
+  /// `done` of `total` units (done is capped at total, which may be an estimate); callable
+  /// from any thread.
   void update(std::uint64_t done, std::uint64_t total);
 
   /// Erases the bar and stops: call before printing a report (the destructor calls it).

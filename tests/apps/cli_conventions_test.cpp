@@ -34,11 +34,13 @@ const char* const kJsonRuns[][2] = {
     {"lvbrt.bench.lvb", "bench lvb builtin:cornell --width 16 --height 16 --repeats 1 --json"},
     {"lvbrt.sim-mem", "sim-mem --synthetic stream --count 64 --json"},
     {"lvbrt.render", "render builtin:cornell --width 8 --height 8 -o /dev/null --json -"},
+    {"lvbrt.sim", "sim builtin:cornell --width 8 --height 8 --json -"},
 };
 
 TEST(CliOutputs, AFailedWriteToStandardOutputIsAnError) {
   LVBRT_REQUIRE_CLI();
-  // JSON written at once, JSON larger than stdio's buffer, text reports.
+  // JSON written at once, JSON larger than stdio's buffer, text reports (lvbrt sim's:
+  // SimOutputs.*).
   for (const char* args : {"info builtin:cornell --json", "sim-mem --synthetic stream --count 64 --json",
                            "render builtin:cornell --width 8 --height 8 -o /dev/null --json -", "info builtin:cornell",
                            "sim-mem --synthetic stream --count 64"}) {
@@ -140,7 +142,7 @@ TEST(CliOptions, QuietWorksOnEverySubcommand) {
   LVBRT_REQUIRE_CLI();
   // Every subcommand accepts -q (CliVersion.* runs each with it; render's progress:
   // RenderProgress.*).
-  for (const char* sub : {"info", "render", "lvb", "bench", "bench accel", "bench lvb", "sim-mem", "help"}) {
+  for (const char* sub : {"info", "render", "lvb", "bench", "bench accel", "bench lvb", "sim-mem", "sim", "help"}) {
     const CliRun r = lvbrt(std::string(sub) + " -q --help");
     EXPECT_EQ(r.status, 0) << sub << "\n" << r.err;
     EXPECT_NE(r.out.find("-q,--quiet"), std::string::npos) << sub;

@@ -357,10 +357,12 @@ TEST(RenderOptions, EveryLvbCommandDefaultsToTheSameBounds) {
   const CliRun render = lvbrt("render " + scene + " --lvb paper -o " + quoted_path(dir / "a.png") + " --json -");
   const CliRun lvb = lvbrt("lvb " + scene + " --json");
   const CliRun bench = lvbrt("bench lvb " + scene + " --repeats 1 --json");
-  ASSERT_EQ(render.status + lvb.status + bench.status, 0) << render.err << lvb.err << bench.err;
+  const CliRun sim = lvbrt("sim " + scene + " --lvb paper --json -");
+  ASSERT_EQ(render.status + lvb.status + bench.status + sim.status, 0) << render.err << lvb.err << bench.err << sim.err;
   const std::string bounds = nlohmann::json::parse(render.out)["renders"][0]["lvb"]["bounds"];
   EXPECT_EQ(nlohmann::json::parse(lvb.out)["bounds"], bounds);
   EXPECT_EQ(nlohmann::json::parse(bench.out)["lvb_bounds"], bounds);
+  EXPECT_EQ(nlohmann::json::parse(sim.out)["lvb"]["bounds"], bounds);
   EXPECT_EQ(bounds, "tight");
 }
 

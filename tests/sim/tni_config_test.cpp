@@ -1,14 +1,14 @@
-// The simulator's configuration (configs/tni_default.toml) and `lvbrt sim` end to end.
+// The simulator's configuration (configs/tni_default.toml); `lvbrt sim` end to end is
+// sim_cli_test.cpp.
 
 #include <gtest/gtest.h>
 
-#include <fstream>
+#include <filesystem>
 
 #include <nlohmann/json.hpp>
 
 #include "lvbrt/base/error.h"
 #include "lvbrt/sim/units/tni_config.h"
-#include "support/cli_runner.h"
 
 namespace lvbrt::sim {
 namespace {
@@ -81,57 +81,6 @@ TEST(TniConfig, BadKeysAndValuesNameFileLineAndKey) {
       EXPECT_EQ(std::string(e.what()), c.message);
     }
   }
-}
-
-using lvbrt::testing::CliRun;
-
-TEST(SimCli, FrameJsonTextAndVerify) {
-  LVBRT_REQUIRE_CLI();
-  const std::string json = ::testing::TempDir() + "sim_" + std::to_string(::getpid()) + ".json";
-  const CliRun r = lvbrt::testing::run_lvbrt("sim builtin:city --width 32 --height 18 --lvb exact --lvb-bounds tight --verify --json " + json);
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(r.err.empty()) << "no progress bar without a terminal: " << r.err;
-  EXPECT_NE(r.out.find("pass         primary"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("0 closest-hit and 0 shadow answers differ"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(lvbrt::testing::read_text(json));
-  EXPECT_EQ(j["result"]["rays"]["primary"], 32 * 18);
-  EXPECT_EQ(j["result"]["verify"]["closest_mismatches"], 0);
-  EXPECT_EQ(j["result"]["verify"]["shadow_mismatches"], 0);
-  EXPECT_EQ(j["config"]["frame"]["width"], 32);
-  EXPECT_EQ(j["lvb"]["mode"], "exact");
-  EXPECT_GT(j["result"]["cycles"]["shadow"].get<std::uint64_t>(), 0u);
-  EXPECT_EQ(j["result"]["cycles"]["all"].get<std::uint64_t>(),
-            j["result"]["passes"][0]["cycles"].get<std::uint64_t>() + j["result"]["passes"][1]["cycles"].get<std::uint64_t>());
-  const CliRun quiet = lvbrt::testing::run_lvbrt("sim builtin:city --width 8 --height 4 -q");
-  EXPECT_EQ(quiet.status, 0) << quiet.err;
-  EXPECT_TRUE(quiet.out.empty());
-  std::remove(json.c_str());
-}
-
-TEST(SimCli, BadInputExitsTwoWithOneLine) {
-  LVBRT_REQUIRE_CLI();
-  const std::string bad = ::testing::TempDir() + "bad_" + std::to_string(::getpid()) + ".toml";
-  std::ofstream(bad) << "[trv]\nshort_stack = 65\n";
-  struct Case {
-    std::string args, expect;
-  };
-  const Case cases[] = {
-      {"sim builtin:city --config " + bad, "short_stack: must be between 1 and 64, got 65"},
-      {"sim builtin:city --config /nonexistent.toml", "/nonexistent.toml"},
-      {"sim builtin:city --lvb maybe", "--lvb"},
-      {"sim builtin:city --schedule sometimes", "--schedule"},
-      {"sim nosuch.aff", "nosuch.aff"},
-      // 2^30 pixels' rays and hits: refused before anything is allocated.
-      {"sim builtin:city --width 32768 --height 32768", "of host memory, more than this machine's"},
-  };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.args);
-    const CliRun r = lvbrt::testing::run_lvbrt(c.args);
-    EXPECT_EQ(r.status, 2) << r.err;
-    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
-  std::remove(bad.c_str());
 }
 
 }  // namespace
