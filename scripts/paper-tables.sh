@@ -20,7 +20,9 @@ height=${2:-1080}
 lvbrt="$root/build/bin/lvbrt"
 [ -x "$lvbrt" ] || bash "$root/scripts/build.sh" "$root/build"
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# RESULTS.md is written beside itself and renamed into place once complete.
+tmp="$root/docs/.RESULTS.md.tmp"
+trap 'rm -rf "$work" "$tmp"' EXIT
 
 for scene in stanford-bunny/bunny.aff bart/kitchen/kitchen_paper.aff bart/robots/robots_paper.aff bart/kitchen/kitchen.aff; do
   name=$(basename "$scene" .aff)
@@ -28,18 +30,18 @@ for scene in stanford-bunny/bunny.aff bart/kitchen/kitchen_paper.aff bart/robots
     for bounds in cell tight; do
       tag="$name.$preset.$bounds"
       echo "paper-tables: $tag" >&2
-      "$lvbrt" lvb "$scenes/$scene" --kd-preset "$preset" --lvb-bounds "$bounds" --json >"$work/$tag.lvb.json" 2>/dev/null
+      "$lvbrt" lvb "$scenes/$scene" --kd-preset "$preset" --lvb-bounds "$bounds" -q --json >"$work/$tag.lvb.json"
       # The paper traces primary and shadow rays only (max depth 0), one test per hit per light.
       "$lvbrt" render "$scenes/$scene" --width "$width" --height "$height" --max-depth 0 --kd-preset "$preset" \
         --lvb paper --lvb-bounds "$bounds" --lvb-verify --lvb-baseline -q -o "$work/$tag.png" \
-        --json "$work/$tag.render.json" 2>/dev/null
+        --json "$work/$tag.render.json"
     done
   done
 done
 
 if [ "$run_sim" = 1 ]; then bash "$root/scripts/sim-table6.sh" "$width" "$height"; fi
 
-python3 - "$work" "$width" "$height" "$root/docs/results/table6.json" >"$root/docs/RESULTS.md" <<'EOF'
+python3 - "$work" "$width" "$height" "$root/docs/results/table6.json" >"$tmp" <<'EOF'
 import json, sys, os
 work, width, height, table6 = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 paper = {  # lvb-method.md §4 (Tables 3-5 of the paper); None: a scene of ours the paper has no row for
@@ -126,4 +128,5 @@ else:
       f"{100 * on['culled'] / max(on['tests'], 1):.2f}% |")
 print("\n".join(out))
 EOF
+mv -f "$tmp" "$root/docs/RESULTS.md"
 echo "paper-tables: wrote docs/RESULTS.md" >&2

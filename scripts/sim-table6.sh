@@ -17,7 +17,11 @@ lvbrt="$root/build/bin/lvbrt"
 [ -x "$lvbrt" ] || bash "$root/scripts/build.sh" "$root/build"
 config="$root/configs/tni_table6.toml"
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# The table is written beside its target and renamed into place once complete (a failed run
+# leaves the last table untouched).
+out="$root/docs/results/table6.json"
+tmp="$root/docs/results/.table6.json.tmp"
+trap 'rm -rf "$work" "$tmp"' EXIT
 
 jobs=()
 for scene in stanford-bunny/bunny.aff bart/kitchen/kitchen_paper.aff bart/robots/robots_paper.aff; do
@@ -30,7 +34,9 @@ run_one() {
   local name
   name=$(basename "$scene" .aff)
   echo "sim-table6: $name, LVB $lvb" >&2
-  "$lvbrt" sim "$scenes/$scene" --config "$config" --kd-preset paper --lvb "$lvb" --lvb-bounds tight \
+  local bounds=()
+  [ "$lvb" = off ] || bounds=(--lvb-bounds tight)  # refused with --lvb off (it would do nothing)
+  "$lvbrt" sim "$scenes/$scene" --config "$config" --kd-preset paper --lvb "$lvb" "${bounds[@]}" \
     --width "$width" --height "$height" -q --json "$work/$name.$lvb.json"
 }
 export -f run_one
@@ -38,7 +44,7 @@ export lvbrt scenes config width height work
 printf '%s\n' "${jobs[@]}" | xargs -P "$(nproc)" -L 1 bash -c 'run_one $0 $1'
 
 mkdir -p "$root/docs/results"
-python3 - "$work" "$width" "$height" >"$root/docs/results/table6.json" <<'EOF'
+python3 - "$work" "$width" "$height" >"$tmp" <<'EOF'
 import json, os, sys
 work, width, height = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 out = {"width": width, "height": height, "config": "configs/tni_table6.toml", "kd_preset": "paper", "bounds": "tight", "runs": {}}
@@ -58,4 +64,5 @@ for f in sorted(os.listdir(work)):
     }
 print(json.dumps(out, indent=1, sort_keys=True))
 EOF
+mv -f "$tmp" "$out"
 echo "sim-table6: wrote docs/results/table6.json" >&2
