@@ -55,19 +55,27 @@ TEST(CliOutputs, AFailedWriteToStandardOutputIsAnError) {
 TEST(CliOutputs, SavedFilesAreCompleteOrAbsent) {
   LVBRT_REQUIRE_CLI();
   const auto dir = fresh_folder("cli_save_full");
-  // lvb --save and sim-mem --save write through the same checked path as render's outputs.
+  // lvb --save, sim-mem --save and bench accel --dump write through the same checked path as
+  // render's outputs.
   const CliRun lvb = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" lvb builtin:cornell --save c.lvb");
   EXPECT_EQ(lvb.status, 1) << lvb.err;
   EXPECT_EQ(lvb.err, "lvbrt: error: cannot write 'c.lvb': File too large\n");
   const CliRun sim = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" sim-mem --synthetic random --count 2000 --save t.bin");
   EXPECT_EQ(sim.status, 1) << sim.err;
   EXPECT_EQ(sim.err, "lvbrt: error: cannot write 't.bin': File too large\n");
+  // bench accel --dump: about 7.5 KiB of query results.
+  const CliRun dump = run_shell("cd " + quoted_path(dir) + " && trap '' XFSZ && ulimit -f 4 && \"$LVBRT\" bench accel builtin:cornell "
+                                "--width 16 --height 16 --repeats 1 --random-rays 100 -q --dump d.bin");
+  EXPECT_EQ(dump.status, 1) << dump.err;
+  EXPECT_EQ(dump.err, "lvbrt: error: cannot write 'd.bin': File too large\n");
   EXPECT_TRUE(folder_names(dir).empty());
   for (const std::string& args : {"lvb builtin:cornell --save " + quoted_path(dir / "no" / "c.lvb"),
-                                  "sim-mem --synthetic stream --count 8 --save " + quoted_path(dir / "no" / "t.txt")}) {
+                                  "sim-mem --synthetic stream --count 8 --save " + quoted_path(dir / "no" / "t.txt"),
+                                  "bench accel builtin:cornell --dump " + quoted_path(dir / "no" / "d.bin")}) {
     const CliRun r = lvbrt(args);
     EXPECT_EQ(r.status, 2) << args;
-    EXPECT_NE(r.err.find("--save: cannot write '" + (dir / "no").string()), std::string::npos) << r.err;
+    const std::string option = args.starts_with("bench") ? "--dump" : "--save";
+    EXPECT_NE(r.err.find(option + ": cannot write '" + (dir / "no").string()), std::string::npos) << r.err;
   }
   EXPECT_TRUE(folder_names(dir).empty());
 }
