@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -237,6 +239,21 @@ TEST(CliDemo, TheReadmesFirstCommandRendersTheCityWithCullingCheckedAndTimed) {
   const std::string command = demo.substr(render, demo.find("\n", demo.find("--lvb", render)) - render);
   for (const char* option : {"--lvb paper", "--lvb-verify", "--lvb-baseline"})
     EXPECT_NE(command.find(option), std::string::npos) << option << " missing from: " << command;
+}
+
+TEST(CliDemo, TheReadmeOpensWithTheTwoSetupCommands) {
+  const std::string readme = read_text(std::filesystem::path(LVBRT_SOURCE_DIR) / "README.md");
+  const std::size_t open = readme.find("```sh\n");
+  ASSERT_NE(open, std::string::npos);
+  EXPECT_EQ(readme.substr(0, open), "# lvbrt\n\n") << "nothing before the commands";
+  const std::size_t body = open + 6, close = readme.find("```", body);
+  std::vector<std::string> commands;
+  std::istringstream lines(readme.substr(body, close - body));
+  for (std::string line; std::getline(lines, line);) {
+    line = line.substr(0, line.find('#'));  // the comment
+    commands.push_back(line.substr(0, line.find_last_not_of(' ') + 1));
+  }
+  EXPECT_EQ(commands, (std::vector<std::string>{"bash scripts/demo.sh", "bash scripts/test.sh"}));
 }
 
 }  // namespace
