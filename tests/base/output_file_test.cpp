@@ -94,10 +94,33 @@ TEST(OutputFile, ADirectoryInTheWayIsRefused) {
 }
 
 TEST(OutputFile, AReadOnlyFolderIsRefusedUpFront) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders";
   const fs::path dir = scratch("readonly");
-  fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
-  EXPECT_THROW(OutputFile(dir / "out.png"), OutputError);
+  const fs::perms read_only = fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
+                              fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec;
+  fs::permissions(dir, read_only);
+  if (::geteuid() != 0) {
+    EXPECT_THROW(OutputFile(dir / "out.png"), OutputError);
+  } else {
+    // Root writes into read-only folders: the check runs as "nobody" in a child process.
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(3);
+      try {
+        OutputFile out(dir / "out.png");
+        ::_exit(1);
+      } catch (const OutputError&) {
+        ::_exit(0);
+      } catch (...) {
+        ::_exit(2);
+      }
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "1: the output was created; 3: could not become nobody";
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
   fs::permissions(dir, fs::perms::owner_all);
 }
 
