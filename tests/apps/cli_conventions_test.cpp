@@ -20,13 +20,13 @@
 namespace {
 
 using lvbrt::testing::CliRun;
+using lvbrt::testing::quoted_path;
 using lvbrt::testing::folder_names;
 using lvbrt::testing::fresh_folder;
 using lvbrt::testing::read_text;
 using lvbrt::testing::run_shell;
 
 CliRun lvbrt(const std::string& args) { return lvbrt::testing::run_lvbrt(args); }
-std::string quoted_path(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 // One small run of each subcommand, with its JSON on stdout.
 const char* const kJsonRuns[][2] = {

@@ -23,6 +23,7 @@
 namespace {
 
 using lvbrt::testing::CliRun;
+using lvbrt::testing::quoted_path;
 using lvbrt::testing::read_text;
 
 std::filesystem::path temp(const std::string& name) {
@@ -136,8 +137,6 @@ namespace {
 using lvbrt::testing::fresh_folder;
 using lvbrt::testing::folder_names;
 using lvbrt::testing::run_shell;
-
-std::string quoted_path(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
 TEST(RenderOutputs, AFullDiskFailsTheRunAndLeavesNoFile) {
   LVBRT_REQUIRE_CLI();

@@ -29,6 +29,10 @@ inline std::string read_text(const std::filesystem::path& path) {
   return ss.str();
 }
 
+/// `p` in single quotes, for the shell syntax run_lvbrt and run_shell take (test paths hold no
+/// quotes).
+inline std::string quoted_path(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
 /// Runs `$LVBRT_CLI args` (args in shell syntax) with stdin from /dev/null.
 inline CliRun run_lvbrt(const std::string& args) {
   const char* cli = std::getenv("LVBRT_CLI");
