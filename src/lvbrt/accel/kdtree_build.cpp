@@ -277,7 +277,10 @@ class KdTreeBuilder {
     if (ev.triangles <= kParallelThreshold) return build_sequential(ev, cell, depth, bad_refines, out, scratch_.local(), 0);
     const std::optional<Split> split = choose_split(ev, cell, depth, bad_refines);
     if (!split) return emit_leaf(ev, cell, depth, out, scratch_.local());
-    const auto [left_cell, right_cell] = child_cells(cell, *split);
+    // Named copies, not a structured binding: clang before 16 cannot capture bindings in lambdas.
+    const std::pair<Aabbf, Aabbf> cells = child_cells(cell, *split);
+    const Aabbf& left_cell = cells.first;
+    const Aabbf& right_cell = cells.second;
     NodeEvents left, right;
     // Isolated: while this thread waits for the partition's tasks it must not pick up
     // another node's work, which would use the same per-thread scratch.

@@ -353,9 +353,12 @@ struct PacketWatertight {
       u_out = e.v * inv_det;
       v_out = e.w * inv_det;
       for_each_lane(near, [&](int i) {
-        if (watertight_detail::decide(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], ends[i] != 0, t_out[i],
-                                      err_out[i]))
+        // Lane copies: clang binds no reference to a vector element.
+        float lane_t = t_out[i], lane_err = err_out[i];
+        if (watertight_detail::decide(WatertightRay(*rays[i]), tri, rays[i]->tmin, tmax[i], ends[i] != 0, lane_t,
+                                      lane_err))
           hits |= 1u << i;
+        t_out[i] = lane_t, err_out[i] = lane_err;
       });
     }
     // Exactly zero edge functions: the scalar function (its double-precision edge recomputation).
