@@ -20,6 +20,6 @@ function(lvbrt_module_tests module)
     PROPERTIES LABELS ${module} ENVIRONMENT "LVBRT_CLI=$<TARGET_FILE:lvbrt_cli>")
 endfunction()
 
-foreach(module base geometry scene io accel lvb render sim apps)
+foreach(module base geometry scene io accel lvb visibility render sim apps)
   lvbrt_module_tests(${module})
 endforeach()

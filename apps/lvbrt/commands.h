@@ -13,6 +13,9 @@ void register_render(CLI::App& app);
 /// `lvbrt lvb SCENE`: the LVB preprocess report.
 void register_lvb(CLI::App& app);
 
+/// `lvbrt classes SCENE`: the per-triangle visibility classes report.
+void register_classes(CLI::App& app);
+
 /// `lvbrt bench accel SCENE`: kd-tree against Embree.
 void register_bench(CLI::App& app);
 /// `lvbrt bench lvb SCENE`: the shadow pass with LVB culling against Embree (under `bench`).

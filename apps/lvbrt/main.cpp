@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   lvbrt::cli::register_info(app);
   lvbrt::cli::register_render(app);
   lvbrt::cli::register_lvb(app);
+  lvbrt::cli::register_classes(app);
   lvbrt::cli::register_bench(app);
   lvbrt::cli::register_sim_mem(app);
   lvbrt::cli::register_sim(app);

@@ -35,17 +35,23 @@ lvbrt_add_module(lvb
   SOURCES lvb/shaft.cpp lvb/lvb_builder.cpp lvb/lvb_file.cpp lvb/lvb_mode.cpp lvb/hit_rays.cpp
   DEPENDS accel scene)
 
-# render: rays, shading, images, LVB culling (uses lvb, accel and scene; never sim).
+# visibility: per-triangle visibility classes over the kd-tree's triangles (beside lvb).
+lvbrt_add_module(visibility
+  SOURCES visibility/shadow_shaft.cpp visibility/triangle_classes.cpp
+  DEPENDS accel)
+
+# render: rays, shading, images, LVB culling (uses lvb, visibility, accel and scene; never sim).
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
           render/render_stats.cpp render/render_options.cpp render/renderer.cpp render/lvb_shadow_policy.cpp
+          render/class_shadow_policy.cpp
           render/light_test_map.cpp render/shadow_workload.cpp
   LIBS PRIVATE PkgConfig::STB
-  DEPENDS lvb accel scene)
+  DEPENDS lvb visibility accel scene)
 
 # The hardware simulator (sim/core, sim/cache, sim/dram, later sim/units) has its own file.
 add_subdirectory(sim)
 
 # Everything the library offers, for the CLI, tests and benchmarks.
 add_library(lvbrt INTERFACE)
-target_link_libraries(lvbrt INTERFACE lvbrt_io lvbrt_accel lvbrt_lvb lvbrt_render lvbrt_sim)
+target_link_libraries(lvbrt INTERFACE lvbrt_io lvbrt_accel lvbrt_lvb lvbrt_visibility lvbrt_render lvbrt_sim)

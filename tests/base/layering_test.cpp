@@ -21,7 +21,8 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"io", {"base", "geometry", "scene"}},
     {"accel", {"base", "geometry"}},
     {"lvb", {"base", "geometry", "scene", "accel"}},
-    {"render", {"base", "geometry", "scene", "accel", "lvb"}},
+    {"visibility", {"base", "geometry", "accel"}},
+    {"render", {"base", "geometry", "scene", "accel", "lvb", "visibility"}},
     // The simulator's folders: core <- dram, cache <- memsys <- units; only units sees the
     // ray tracer (it runs the software traversal's code and the LVB bits).
     {"sim/core", {"base"}},

@@ -2,7 +2,7 @@
 
 namespace lvbrt {
 
-// The two instantiations of the integrator with the plain shadow policy.
+// The integrator's instantiations: each engine with the plain policy and the culling policies.
 RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
                     const RenderProgress& progress) {
   return render_whitted(scene, KdTreeEngine(tree), options, TraceAllShadows{}, progress);
@@ -16,6 +16,16 @@ RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions&
 RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
                     const RenderProgress& progress) {
   return render_whitted(scene, EmbreeEngine(embree), options, TraceAllShadows{}, progress);
+}
+
+RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
+                    const ClassShadowPolicy& classes, const RenderProgress& progress) {
+  return render_whitted(scene, KdTreeEngine(tree), options, classes, progress);
+}
+
+RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
+                    const ClassShadowPolicy& classes, const RenderProgress& progress) {
+  return render_whitted(scene, EmbreeEngine(embree), options, classes, progress);
 }
 
 }  // namespace lvbrt

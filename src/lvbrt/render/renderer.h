@@ -4,6 +4,7 @@
 
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
+#include "lvbrt/render/class_shadow_policy.h"
 #include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/render_options.h"
 #include "lvbrt/render/whitted.h"
@@ -22,5 +23,11 @@ RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions&
 /// Renders with Embree, which must have been built over scene.triangle_vertices().
 RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
                     const RenderProgress& progress = {});
+
+/// Shadow culling with the per-triangle visibility classes, on either engine.
+RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
+                    const ClassShadowPolicy& classes, const RenderProgress& progress = {});
+RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
+                    const ClassShadowPolicy& classes, const RenderProgress& progress = {});
 
 }  // namespace lvbrt

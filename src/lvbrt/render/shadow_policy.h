@@ -18,6 +18,7 @@ struct ShadowQuery {
   Vec3f point;             ///< the hit point on the surface (before the origin offset)
   Vec3f geometric_normal;  ///< unit, on the light's side
   std::uint32_t triangle;  ///< index into Scene::triangles
+  float u, v;              ///< the hit's barycentrics (weights of corners b and c), which placed `point`
   std::uint32_t leaf;      ///< RayHit::leaf of the hit (kNoHit for engines without leaves)
   std::uint32_t light;     ///< index into Scene::lights
   int depth;               ///< 0 for primary hits, n for the n-th bounce

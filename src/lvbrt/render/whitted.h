@@ -203,7 +203,7 @@ class WhittedTracer {
       }
       c = r.weight * light.color * c;
       Ray shadow = test.ray;
-      const ShadowQuery query{sp.position, ng, hit.triangle, hit.leaf, li, depth};
+      const ShadowQuery query{sp.position, ng, hit.triangle, hit.u, hit.v, hit.leaf, li, depth};
       switch (policy_.decide(query, shadow)) {
         case ShadowDecision::kTrace:
           ++ls.traced;

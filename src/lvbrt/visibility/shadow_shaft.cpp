@@ -1,0 +1,226 @@
+#include "lvbrt/visibility/shadow_shaft.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "lvbrt/geometry/ray_offset.h"
+
+namespace lvbrt {
+namespace {
+
+double abs_max(const Vec3d& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+double norm1(const Vec3d& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); }
+Vec3d to_d(const Vec3f& v) { return Vec3d(v); }
+
+// Rounding margins, as multiples of the coordinate magnitudes involved (docs/lvb.md,
+// "Per-triangle visibility classes"). The float watertight test decides each edge exactly for
+// corners moved by a few ulps of their distance to the ray origin, so a triangle more than
+// kEdgeMargin times those magnitudes away from every ray is never reported; its segment ends
+// are decided in double, so a plane that no ray crosses needs only kPlaneMargin.
+constexpr double kEdgeMargin = 0x1p-18;
+constexpr double kNormalAxisMargin = 0x1p-21;
+constexpr double kPlaneMargin = 0x1p-36;
+
+struct Candidate {
+  std::array<Vec3d, 3> v;
+  double scale;  // the magnitudes the candidate's rounding scales with
+};
+
+Candidate candidate(const ShadowShaft& w, const TriangleVertices& s) {
+  Candidate c{{to_d(s.a), to_d(s.b), to_d(s.c)}, 0};
+  double reach = 0;
+  for (const Vec3d& p : c.v)
+    for (const Vec3d& q : w.corner) reach = std::max(reach, abs_max(p - q));
+  c.scale = std::max({abs_max(c.v[0]), abs_max(c.v[1]), abs_max(c.v[2])}) + w.origin_scale + reach;
+  return c;
+}
+
+// The candidate lies beyond the shaft along m (either way) by more than `margin`·|m|.
+bool separated_along(const ShadowShaft& w, const Candidate& c, const Vec3d& m, double margin) {
+  const double len = length(m);
+  if (!(len > 0)) return false;
+  const double p0 = dot(m, c.v[0]), p1 = dot(m, c.v[1]), p2 = dot(m, c.v[2]);
+  const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
+  const double gap = margin * len;
+  return lo > w.support(m) + gap || hi < -w.support(-m) - gap;
+}
+
+}  // namespace
+
+double ShadowShaft::origin_support(const Vec3d& m) const {
+  const double mn = dot(m, normal);
+  const double base = std::max({dot(m, corner[0]), dot(m, corner[1]), dot(m, corner[2])});
+  return base + (mn >= 0 ? eps_hi * mn : eps_lo * mn) + rho_origin * norm1(m);
+}
+
+double ShadowShaft::start_support(const Vec3d& m) const {
+  // A ray's first point is o + eps d, d the unit direction from o to the light. Over o in O,
+  // m.d <= max m.(L - o) / |L - o|, with |L - o| between light_near and light_reach.
+  const double toward = dot(m, light) + origin_support(-m);
+  const double md = toward >= 0 ? toward / light_near : toward / light_reach;
+  return origin_support(m) + (md >= 0 ? eps_hi * md : eps_lo * md);
+}
+
+double ShadowShaft::support(const Vec3d& m) const {
+  return std::max(dot(m, light) + rho_light * norm1(m), start_support(m));
+}
+
+Aabbd ShadowShaft::bounds() const {
+  Aabbd box;
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3d e{};
+    e[axis] = 1;
+    box.lo[axis] = -support(-e);
+    box.hi[axis] = support(e);
+  }
+  return box;
+}
+
+std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
+                                             const Vec3f& light) {
+  const Vec3d a = to_d(tri.a), b = to_d(tri.b), c = to_d(tri.c), l = to_d(light);
+  const Vec3d e1 = b - a, e2 = c - a;
+  const Vec3d n_raw = cross(e1, e2);
+  const double n_len = length(n_raw);
+  if (!(n_len > 0)) return std::nullopt;
+  // Angle between the renderer's float normal normalize(cross(b - a, c - a)) and the exact one:
+  // the float differences and products err by 2^-24 relative, the normalization by ~2^-22.
+  const Vec3d products{std::abs(e1.y * e2.z) + std::abs(e1.z * e2.y), std::abs(e1.z * e2.x) + std::abs(e1.x * e2.z),
+                       std::abs(e1.x * e2.y) + std::abs(e1.y * e2.x)};
+  const double theta = 8 * 0x1p-24 * length(products) / n_len + 0x1p-21;
+  if (theta > 1e-3) return std::nullopt;
+
+  ShadowShaft w;
+  w.normal = n_raw / n_len;
+  if (dot(w.normal, l - a) < 0) w.normal = -w.normal;
+  w.light = l;
+  w.corner = corners;
+  const double scale = std::max({abs_max(a), abs_max(b), abs_max(c)});
+  // epsilon = kRayEpsilon x max(|hit point|, |corners|); the hit point exceeds the corners'
+  // magnitude by rounding only. Along the rounded normal its normal part shrinks by <= theta.
+  const double eps = double(kRayEpsilon) * scale;
+  w.eps_hi = eps * (1 + 0x1p-18);
+  w.eps_lo = eps * (1 - theta);
+  // The hit point: barycentric interpolation in float (with w = 1 - u - v rounded), the
+  // offset's addition, and the offset's part along the plane.
+  // The first point o + tmin dir also carries the rounded direction's error.
+  w.rho_origin = (0x1p-19 + 0x1p-23) * scale + w.eps_hi * (theta + 0x1p-20);
+  w.origin_scale = scale * (1 + 0x1p-10);
+  double reach = 0;
+  for (const Vec3d& q : corners) reach = std::max(reach, length(l - q));
+  w.light_reach = reach + w.eps_hi + 2 * w.rho_origin;
+  // The rounded direction normalize(L - o) strays from the segment by < 2^-21 of its length.
+  w.rho_light = 0x1p-20 * w.light_reach;
+  double near = std::numeric_limits<double>::infinity();
+  for (const Vec3d& q : corners) near = std::min(near, dot(w.normal, l - q));
+  w.light_near = near - w.eps_hi - 2 * w.rho_origin;
+
+  // The light must be on the normal's side by more than any of this rounding, or the
+  // renderer's own front/back decision (and the offset's side) could differ from ours.
+  const double margin = 4 * (theta * w.light_reach + w.rho_origin + w.eps_hi + w.rho_light);
+  for (const Vec3d& q : corners)
+    if (!(dot(w.normal, l - q) > margin)) return std::nullopt;
+  if (!(w.light_near > 0)) return std::nullopt;
+  return w;
+}
+
+bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
+  const Candidate c = candidate(w, s);
+  const Vec3d e[3] = {c.v[1] - c.v[0], c.v[2] - c.v[1], c.v[0] - c.v[2]};
+  // The candidate's plane: no ray crosses it, so the exact segment-end decisions settle it.
+  const Vec3d ns = cross(e[0], c.v[2] - c.v[0]);
+  if (separated_along(w, c, ns, kPlaneMargin * c.scale)) return true;
+  // Behind the lit triangle's own plane (coplanar and convex neighbours).
+  if (separated_along(w, c, w.normal, kNormalAxisMargin * c.scale)) return true;
+  const double margin = kEdgeMargin * c.scale;
+  // The shaft's sides through the light and an edge of the (sub-)triangle.
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d& q0 = w.corner[i];
+    const Vec3d& q1 = w.corner[(i + 1) % 3];
+    if (separated_along(w, c, cross(q1 - q0, w.light - q0), margin)) return true;
+  }
+  // Edge-edge axes: the candidate's edges against the shaft's edges toward the light, then
+  // against the (sub-)triangle's edges (with the face normals, the separating axis theorem's
+  // full set for the unwidened shaft).
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d lateral = w.light - w.corner[i];
+    for (int j = 0; j < 3; ++j)
+      if (separated_along(w, c, cross(lateral, e[j]), margin)) return true;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d te = w.corner[(i + 1) % 3] - w.corner[i];
+    for (int j = 0; j < 3; ++j)
+      if (separated_along(w, c, cross(te, e[j]), margin)) return true;
+  }
+  return false;
+}
+
+bool shaft_blocked_by(const ShadowShaft& w, const TriangleVertices& s) {
+  const Candidate c = candidate(w, s);
+  const Vec3d raw = cross(c.v[1] - c.v[0], c.v[2] - c.v[0]);
+  const double len = length(raw);
+  if (!(len > 0)) return false;
+  Vec3d ns = raw / len;
+  const double margin = kEdgeMargin * c.scale;
+  // The light strictly on one side, every origin strictly on the other, each by more than the
+  // ray's first epsilon (tmin) and its last 1e-5 (tmax) plus the rounding margin.
+  double light_side = dot(ns, w.light - c.v[0]);
+  if (light_side < 0) {
+    ns = -ns;
+    light_side = -light_side;
+  }
+  const double light_gap = light_side - w.rho_light * norm1(ns) - 2e-5 * w.light_reach - margin;
+  const double origin_gap = dot(ns, c.v[0]) - w.origin_support(ns) - 2 * w.eps_hi - margin;
+  if (!(light_gap > 0) || !(origin_gap > 0)) return false;
+  // Every crossing point inside the candidate by more than the margin. A crossing point is
+  // X = L + lambda (o - L), lambda = d_L / (d_L + d_o) with d the distances to the plane, so
+  // its distance inside a plane through the light and an edge is lambda times the origin's.
+  // The rounded ray strays from the segment by rho_light, which the crossing point turns into
+  // rho_light / sin of the ray's angle to the plane.
+  const double origin_far = dot(ns, c.v[0]) + w.origin_support(-ns);
+  const double lambda_min = light_gap / (light_side + w.rho_light * norm1(ns) + origin_far);
+  const double sin_min = (light_gap + origin_gap) / w.light_reach;
+  const double lateral = 2 * w.rho_light / std::min(1.0, sin_min);
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d& s0 = c.v[i];
+    const Vec3d& s1 = c.v[(i + 1) % 3];
+    const Vec3d& s2 = c.v[(i + 2) % 3];
+    Vec3d m = cross(s1 - s0, w.light - s0);
+    const double mlen = length(m);
+    if (!(mlen > 0)) return false;
+    m = m / mlen;
+    if (dot(m, s2 - s0) < 0) m = -m;
+    // Smallest distance of an origin to the plane, on the inside.
+    const double inside = -w.origin_support(-m) - dot(m, s0);
+    if (!(inside * lambda_min > margin + lateral)) return false;
+  }
+  return true;
+}
+
+bool shaft_excludes_box(const ShadowShaft& w, const Aabbf& box) {
+  const Vec3d lo = to_d(box.lo), hi = to_d(box.hi);
+  const double margin = kEdgeMargin * (std::max(abs_max(lo), abs_max(hi)) + w.origin_scale) * 4;
+  const auto outside = [&](const Vec3d& m) {
+    const double box_min = (m.x >= 0 ? m.x * lo.x : m.x * hi.x) + (m.y >= 0 ? m.y * lo.y : m.y * hi.y) +
+                           (m.z >= 0 ? m.z * lo.z : m.z * hi.z);
+    return box_min > w.support(m) + margin * length(m);
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    Vec3d e{};
+    e[axis] = 1;
+    if (outside(e) || outside(-e)) return true;
+  }
+  if (outside(-w.normal)) return true;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d& q0 = w.corner[i];
+    const Vec3d& q1 = w.corner[(i + 1) % 3];
+    Vec3d m = cross(q1 - q0, w.light - q0);
+    // Outward: away from the third corner.
+    if (dot(m, w.corner[(i + 2) % 3] - q0) > 0) m = -m;
+    if (outside(m)) return true;
+  }
+  return false;
+}
+
+}  // namespace lvbrt
