@@ -122,6 +122,17 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   for (const Vec3d& q : corners)
     if (!(dot(w.normal, l - q) > margin)) return std::nullopt;
   if (!(w.light_near > 0)) return std::nullopt;
+  // What kd-tree pruning asks of every node: the shaft's box, the back of its base and its
+  // sides through the light (outward unit normals) with their support values.
+  w.box = w.bounds();
+  w.prune_axis[0] = -w.normal;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d& q0 = corners[i];
+    Vec3d m = normalize(cross(corners[(i + 1) % 3] - q0, l - q0));
+    if (dot(m, corners[(i + 2) % 3] - q0) > 0) m = -m;
+    w.prune_axis[i + 1] = m;
+  }
+  for (std::size_t i = 0; i < w.prune_axis.size(); ++i) w.prune_support[i] = w.support(w.prune_axis[i]);
   return w;
 }
 
@@ -201,24 +212,14 @@ bool shaft_blocked_by(const ShadowShaft& w, const TriangleVertices& s) {
 bool shaft_excludes_box(const ShadowShaft& w, const Aabbf& box) {
   const Vec3d lo = to_d(box.lo), hi = to_d(box.hi);
   const double margin = kEdgeMargin * (std::max(abs_max(lo), abs_max(hi)) + w.origin_scale) * 4;
-  const auto outside = [&](const Vec3d& m) {
+  // The shaft's box first, then the precomputed side planes (unit normals).
+  for (int axis = 0; axis < 3; ++axis)
+    if (lo[axis] > w.box.hi[axis] + margin || hi[axis] < w.box.lo[axis] - margin) return true;
+  for (std::size_t i = 0; i < w.prune_axis.size(); ++i) {
+    const Vec3d& m = w.prune_axis[i];
     const double box_min = (m.x >= 0 ? m.x * lo.x : m.x * hi.x) + (m.y >= 0 ? m.y * lo.y : m.y * hi.y) +
                            (m.z >= 0 ? m.z * lo.z : m.z * hi.z);
-    return box_min > w.support(m) + margin * length(m);
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    Vec3d e{};
-    e[axis] = 1;
-    if (outside(e) || outside(-e)) return true;
-  }
-  if (outside(-w.normal)) return true;
-  for (int i = 0; i < 3; ++i) {
-    const Vec3d& q0 = w.corner[i];
-    const Vec3d& q1 = w.corner[(i + 1) % 3];
-    Vec3d m = cross(q1 - q0, w.light - q0);
-    // Outward: away from the third corner.
-    if (dot(m, w.corner[(i + 2) % 3] - q0) > 0) m = -m;
-    if (outside(m)) return true;
+    if (box_min > w.prune_support[i] + margin) return true;
   }
   return false;
 }
