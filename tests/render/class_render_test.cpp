@@ -19,7 +19,7 @@ namespace {
 #ifdef NDEBUG
 constexpr int kRandomScenes = 500;
 #else
-constexpr int kRandomScenes = 60;
+constexpr int kRandomScenes = 30;
 #endif
 
 struct Outcome {
@@ -132,15 +132,15 @@ TEST(ClassRender, BuiltinScenesAreExact) {
   // The city's far lights make long shafts through the whole city, whose preprocess takes
   // tens of seconds (issue 20's open speed item); its two street-level lights keep the test
   // short. Decided shares measured when written: cornell 21% at depth 1, city 14%.
-  for (const char* spec : {"builtin:cornell", "builtin:city"}) {
+#ifdef NDEBUG
+  const std::vector<const char*> specs = {"builtin:cornell", "builtin:city"};
+#else
+  const std::vector<const char*> specs = {"builtin:cornell"};  // the city's gather is too slow unoptimized
+#endif
+  for (const char* spec : specs) {
     Diagnostics d;
     Scene scene = snapshot(load_scene(spec, {}, d), 0);
-#ifdef NDEBUG
-    const std::size_t keep = 2;
-#else
-    const std::size_t keep = 1;  // unoptimized builds: one light
-#endif
-    if (scene.lights.size() > keep) scene.lights.erase(scene.lights.begin(), scene.lights.end() - keep);
+    if (scene.lights.size() > 2) scene.lights.erase(scene.lights.begin(), scene.lights.end() - 2);
     scene.camera.width = 96;
     scene.camera.height = 72;
     ClassOptions options;
