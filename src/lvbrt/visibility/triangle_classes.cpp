@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 
 #include "lvbrt/base/stopwatch.h"
@@ -185,7 +186,8 @@ class Classifier {
 
 }  // namespace
 
-ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> lights, const ClassOptions& options) {
+ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> lights, const ClassOptions& options,
+                                     const ClassProgress& progress) {
   const Stopwatch clock;
   const std::size_t n = tree.triangles().size();
   const std::size_t light_count = lights.size();
@@ -197,6 +199,7 @@ ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> 
   const std::size_t budget_per_chunk = chunks ? node_bytes / sizeof(std::uint32_t) / chunks : 0;
   std::vector<Chunk> parts(chunks);
   tbb::enumerable_thread_specific<Scratch> scratch;
+  std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
     Scratch& s = scratch.local();
     for (std::size_t ci = r.begin(); ci != r.end(); ++ci) {
@@ -209,6 +212,7 @@ ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> 
         for (std::size_t t = first; t < last; ++t)
           c.roots[l * (last - first) + (t - first)] =
               classifier.classify(static_cast<std::uint32_t>(t), lights[l], s, c, c.stats[l]);
+      if (progress) progress(done += last - first, n);
     }
   });
 

@@ -8,6 +8,7 @@
 // answers, and the same image, as tracing every shadow ray.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -72,8 +73,13 @@ struct ClassResult {
   bool budget_reached = false;  ///< max_bytes stopped some subdivision
 };
 
+/// Called now and then, from any worker thread, with the triangles classified so far (for
+/// every light) and all of them.
+using ClassProgress = std::function<void(std::size_t done, std::size_t total)>;
+
 /// Classifies every triangle of `tree` for every light (positions as the renderer rounds them).
 /// Multithreaded (TBB); the result is independent of the thread count.
-ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> lights, const ClassOptions& options);
+ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> lights, const ClassOptions& options,
+                                     const ClassProgress& progress = {});
 
 }  // namespace lvbrt
