@@ -2,16 +2,20 @@
 // per light: the share of triangle area proven lit, proven shadowed and left to a ray, with
 // the preprocess time and the table's memory.
 
+#include <cstdint>
 #include <cstdio>
-#include <iostream>
+#include <limits>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
+#include "build_info.h"
 #include "cli_common.h"
+#include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
 #include "lvbrt/visibility/triangle_classes.h"
+#include "progress.h"
 
 namespace lvbrt::cli {
 namespace {
@@ -24,48 +28,69 @@ struct ClassesArgs {
   bool json = false;
 };
 
-void run_classes(ClassesArgs args) {
-  args.options.max_bytes = static_cast<std::size_t>(args.max_memory_mb * 1024 * 1024);
+// Shares of the light's classified area (0 for a light no triangle faces).
+struct Shares {
+  double lit = 0, shadowed = 0, test = 0;
+};
+Shares shares_of(const LightClassStats& s) {
+  const double area = s.area_lit + s.area_shadowed + s.area_test;
+  if (area <= 0) return {};
+  return {s.area_lit / area, s.area_shadowed / area, s.area_test / area};
+}
+
+void run_classes(const CLI::App& cmd, ClassesArgs args) {
+  if (args.options.max_depth == 0) refuse_if_given(cmd, {"--min-edge"}, "parts are split only with --depth 1 or more");
+  const double bytes = args.max_memory_mb * 1024 * 1024;
+  args.options.max_bytes = bytes >= double(std::numeric_limits<std::size_t>::max()) ? std::numeric_limits<std::size_t>::max()
+                                                                                     : static_cast<std::size_t>(bytes);
+  const KdTreeConfig kd = kd_config(args.kd);  // an unknown preset fails before loading
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
-  const KdTree tree = KdTree::build(scene.triangle_vertices(), kd_config(args.kd));
+  const KdTree tree = KdTree::build(scene.triangle_vertices(), kd);
   std::vector<Vec3f> lights;
   for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
-  const ClassResult r = compute_triangle_classes(tree, lights, args.options);
+  ClassResult r;
+  {
+    Progress progress("classes");
+    r = compute_triangle_classes(tree, lights, args.options,
+                                 [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+  }
 
   if (args.json) {
-    nlohmann::json j = {{"scene", scene.source},
-                        {"triangles", scene.triangles.size()},
-                        {"lights", lights.size()},
-                        {"max_depth", args.options.max_depth},
-                        {"min_edge", args.options.min_edge},
-                        {"memory_bytes", r.table.memory_bytes()},
-                        {"budget_reached", r.budget_reached},
-                        {"seconds", r.seconds},
-                        {"kd_build_seconds", tree.stats().build_seconds}};
+    nlohmann::json j = json_document("lvbrt.classes", 1);
+    j.update({{"scene", scene.source},
+              {"triangles", scene.triangles.size()},
+              {"lights", lights.size()},
+              {"kd_preset", args.kd.preset},
+              {"max_depth", args.options.max_depth},
+              {"min_edge", args.options.min_edge},
+              {"memory_bytes", r.table.memory_bytes()},
+              {"budget_reached", r.budget_reached},
+              {"seconds", r.seconds},
+              {"kd_build_seconds", tree.stats().build_seconds}});
+    j["per_light"] = nlohmann::json::array();
     for (std::size_t l = 0; l < lights.size(); ++l) {
       const LightClassStats& s = r.lights[l];
-      const double area = s.area_lit + s.area_shadowed + s.area_test;
+      const Shares share = shares_of(s);
       j["per_light"].push_back({{"light", l},
-                                {"area_lit", s.area_lit / area},
-                                {"area_shadowed", s.area_shadowed / area},
-                                {"area_test", s.area_test / area},
+                                {"area_lit", share.lit},
+                                {"area_shadowed", share.shadowed},
+                                {"area_test", share.test},
                                 {"parts", {{"lit", s.parts_lit}, {"shadowed", s.parts_shadowed}, {"test", s.parts_test}}},
                                 {"splits", s.splits},
                                 {"candidates", s.candidates}});
     }
-    std::cout << j.dump(2) << '\n';
+    write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::printf("%s: %zu triangles, %zu lights; depth limit %d\n", scene.source.c_str(), scene.triangles.size(),
-              lights.size(), args.options.max_depth);
+  std::printf("%s: %s, %s; depth limit %d\n", scene.source.c_str(), count_of(scene.triangles.size(), "triangle").c_str(),
+              count_of(lights.size(), "light").c_str(), args.options.max_depth);
   std::printf("%5s %9s %9s %9s %10s %12s\n", "light", "lit", "shadowed", "test", "splits", "candidates");
   for (std::size_t l = 0; l < lights.size(); ++l) {
     const LightClassStats& s = r.lights[l];
-    const double area = s.area_lit + s.area_shadowed + s.area_test;
-    std::printf("%5zu %8.2f%% %8.2f%% %8.2f%% %10llu %12llu\n", l, 100 * s.area_lit / area,
-                100 * s.area_shadowed / area, 100 * s.area_test / area, (unsigned long long)s.splits,
-                (unsigned long long)s.candidates);
+    const Shares share = shares_of(s);
+    std::printf("%5zu %8.2f%% %8.2f%% %8.2f%% %10llu %12llu\n", l, 100 * share.lit, 100 * share.shadowed, 100 * share.test,
+                (unsigned long long)s.splits, (unsigned long long)s.candidates);
   }
   std::printf("preprocess %.3f s; table %.1f MiB%s (shares are of triangle area, each light's lit side)\n", r.seconds,
               double(r.table.memory_bytes()) / (1024 * 1024), r.budget_reached ? "; memory budget reached" : "");
@@ -88,7 +113,7 @@ void register_classes(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
-  cmd->callback([args] { run_classes(*args); });
+  cmd->callback([args, cmd] { run_classes(*cmd, *args); });
 }
 
 }  // namespace lvbrt::cli

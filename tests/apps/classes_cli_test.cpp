@@ -1,6 +1,9 @@
-// `lvbrt classes`: the per-light class shares in JSON, and bad options refused.
+// `lvbrt classes`: the per-light class shares in JSON, bad options refused, and the CLI's
+// conventions (issue 23): progress lines with the time left, -q, plurals.
 
 #include <gtest/gtest.h>
+
+#include <regex>
 
 #include <nlohmann/json.hpp>
 
@@ -12,6 +15,7 @@ namespace {
 using testing::run_lvbrt;
 
 TEST(ClassesCli, JsonSharesPerLight) {
+  LVBRT_REQUIRE_CLI();
   const auto r = run_lvbrt("classes builtin:cornell --depth 1 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -29,10 +33,38 @@ TEST(ClassesCli, JsonSharesPerLight) {
 }
 
 TEST(ClassesCli, RejectsBadOptions) {
+  LVBRT_REQUIRE_CLI();
   EXPECT_EQ(run_lvbrt("classes builtin:cornell --depth 13").status, 2);
   EXPECT_EQ(run_lvbrt("classes builtin:cornell --depth -1").status, 2);
   EXPECT_EQ(run_lvbrt("classes builtin:cornell --max-memory 0").status, 2);
   EXPECT_EQ(run_lvbrt("classes /nonexistent.aff").status, 2);
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  for (const Case& c : {Case{"classes builtin:cornell --max-memory nan", "lvbrt: error: --max-memory: non-finite number 'nan'"},
+                        Case{"classes builtin:cornell --depth 0 --min-edge 0.5",
+                             "lvbrt: error: --min-edge: parts are split only with --depth 1 or more\n"},
+                        Case{"classes builtin:cornell --detail 1", "lvbrt: error: --detail: only AFF scenes"}}) {
+    const auto r = run_lvbrt(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_EQ(r.err.find(c.message), 0u) << c.args << "\n" << r.err;
+  }
+}
+
+TEST(ClassesCli, ProgressLinesPluralsAndQuiet) {
+  LVBRT_REQUIRE_CLI();
+  // The cornell box's triangles come in several chunks of 256, each reported.
+  const auto r = testing::run_shell("LVBRT_PROGRESS_INTERVAL=0 \"$LVBRT\" classes builtin:cornell --depth 1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(^classes: \d+% \(\d+ of \d+\))"))) << r.err;
+  EXPECT_NE(r.err.find(" left\n"), std::string::npos) << "an estimate of the time left: " << r.err;
+  EXPECT_NE(r.out.find(" triangles, 2 lights; depth limit 1\n"), std::string::npos) << r.out;
+  const auto quiet = testing::run_shell("LVBRT_PROGRESS_INTERVAL=0 \"$LVBRT\" classes builtin:cornell --depth 1 -q");
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  const auto table = [](const std::string& out) { return out.substr(0, out.find("preprocess")); };  // not the time
+  EXPECT_EQ(table(quiet.out), table(r.out)) << "-q keeps the results";
 }
 
 }  // namespace

@@ -37,6 +37,7 @@ const char* const kJsonRuns[][2] = {
     {"lvbrt.sim-mem", "sim-mem --synthetic stream --count 64 --json"},
     {"lvbrt.render", "render builtin:cornell --width 8 --height 8 -o /dev/null --json -"},
     {"lvbrt.sim", "sim builtin:cornell --width 8 --height 8 --json -"},
+    {"lvbrt.classes", "classes builtin:cornell --depth 0 --json"},
 };
 
 TEST(CliOutputs, AFailedWriteToStandardOutputIsAnError) {
@@ -45,7 +46,7 @@ TEST(CliOutputs, AFailedWriteToStandardOutputIsAnError) {
   // SimOutputs.*).
   for (const char* args : {"info builtin:cornell --json", "sim-mem --synthetic stream --count 64 --json",
                            "render builtin:cornell --width 8 --height 8 -o /dev/null --json -", "info builtin:cornell",
-                           "sim-mem --synthetic stream --count 64"}) {
+                           "sim-mem --synthetic stream --count 64", "classes builtin:cornell --depth 0 --json"}) {
     const CliRun r = run_shell("\"$LVBRT\" " + std::string(args) + " >/dev/full");
     EXPECT_EQ(r.status, 1) << args;
     EXPECT_NE(r.err.find("lvbrt: error: cannot write to standard output: "), std::string::npos) << args << r.err;
@@ -152,7 +153,7 @@ TEST(CliOptions, QuietWorksOnEverySubcommand) {
   LVBRT_REQUIRE_CLI();
   // Every subcommand accepts -q (CliVersion.* runs each with it; render's progress:
   // RenderProgress.*).
-  for (const char* sub : {"info", "render", "lvb", "bench", "bench accel", "bench lvb", "sim-mem", "sim", "help"}) {
+  for (const char* sub : {"info", "render", "lvb", "bench", "bench accel", "bench lvb", "sim-mem", "sim", "classes", "help"}) {
     const CliRun r = lvbrt(std::string(sub) + " -q --help");
     EXPECT_EQ(r.status, 0) << sub << "\n" << r.err;
     EXPECT_NE(r.out.find("-q,--quiet"), std::string::npos) << sub;
