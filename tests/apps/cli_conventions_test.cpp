@@ -20,9 +20,9 @@
 namespace {
 
 using lvbrt::testing::CliRun;
-using lvbrt::testing::quoted_path;
 using lvbrt::testing::folder_names;
 using lvbrt::testing::fresh_folder;
+using lvbrt::testing::quoted_path;
 using lvbrt::testing::read_text;
 using lvbrt::testing::run_shell;
 

@@ -134,8 +134,8 @@ TEST(RenderCli, UsageErrorsExitTwo) {
 
 namespace {
 
-using lvbrt::testing::fresh_folder;
 using lvbrt::testing::folder_names;
+using lvbrt::testing::fresh_folder;
 using lvbrt::testing::run_shell;
 
 TEST(RenderOutputs, AFullDiskFailsTheRunAndLeavesNoFile) {
