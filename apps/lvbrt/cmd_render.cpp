@@ -24,6 +24,7 @@
 #include "lvbrt/render/image_file.h"
 #include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
+#include "lvbrt/visibility/triangle_classes.h"
 #include "progress.h"
 
 namespace lvbrt::cli {
@@ -48,6 +49,7 @@ struct RenderArgs {
   bool lvb_baseline = false;
   int lvb_debug_light = -1;
   std::string lvb_debug_image;
+  int classes_depth = ClassOptions{}.max_depth;
 };
 
 /// The options once checked against each other.
@@ -56,6 +58,7 @@ struct RenderPlan {
   bool both = false;
   LvbMode lvb_mode = LvbMode::kOff;
   LvbBounds lvb_bounds = LvbBounds::kTight;
+  bool classes = false;  ///< --lvb classes: the per-triangle visibility classes, on either engine
   ImageEncoding encoding;
 };
 
@@ -70,6 +73,17 @@ struct LvbRun {
   bool identical_to_baseline = false;
 };
 
+/// What the per-triangle visibility classes did in a render (--lvb classes).
+struct ClassRun {
+  int depth = 0;
+  double preprocess_seconds = 0;
+  std::size_t memory_bytes = 0;
+  bool verified = false;
+  std::vector<ClassLightCounts> counts;
+  std::optional<RenderStats> baseline;
+  bool identical_to_baseline = false;
+};
+
 struct EngineRun {
   std::string engine;
   double build_seconds = 0;
@@ -77,6 +91,7 @@ struct EngineRun {
   RenderResult result;
   Image8 png;  ///< the 8-bit image (what a PNG holds; compared between engines)
   std::optional<LvbRun> lvb;
+  std::optional<ClassRun> classes;
   std::filesystem::path debug_image;  ///< --lvb-debug-light's picture (kd-tree run only)
   int debug_light = -1;
   LightTestTotals debug_totals;
@@ -104,6 +119,38 @@ nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
   if (lvb.baseline) {
     j["shadow_seconds_without_lvb"] = lvb.baseline->times.shadow;
     j["identical_to_lvb_off"] = lvb.identical_to_baseline;
+  }
+  return j;
+}
+
+nlohmann::json classes_json(const ClassRun& c, const RenderStats& s) {
+  nlohmann::json lights = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.counts.size(); ++i) {
+    const ClassLightCounts& k = c.counts[i];
+    const LightStats& l = s.lights[i];
+    const std::uint64_t asked = k.decided_lit + k.decided_shadowed + k.traced;  // tests facing the light
+    nlohmann::json row = {{"light", i},
+                          {"tests", asked},
+                          {"decided_lit", k.decided_lit},
+                          {"decided_shadowed", k.decided_shadowed},
+                          {"traced", k.traced},
+                          {"decided_share", asked ? double(k.decided_lit + k.decided_shadowed) / double(asked) : 0.0}};
+    if (c.verified) {
+      row["wrong_lit"] = k.wrong_lit;
+      row["wrong_shadowed"] = k.wrong_shadowed;
+      // Truly unoccluded among the tests facing the light: traced and clear, decided lit and
+      // clear, decided shadowed but clear.
+      const std::uint64_t unoccluded = (l.traced - l.occluded) + (k.decided_lit - k.wrong_lit) + k.wrong_shadowed;
+      row["oracle_unoccluded"] = asked ? double(unoccluded) / double(asked) : 0.0;
+    }
+    lights.push_back(row);
+  }
+  nlohmann::json j = {{"depth", c.depth},           {"preprocess_seconds", c.preprocess_seconds},
+                      {"memory_bytes", c.memory_bytes}, {"verified", c.verified},
+                      {"per_light", lights},        {"shadow_seconds", s.times.shadow}};
+  if (c.baseline) {
+    j["shadow_seconds_without_culling"] = c.baseline->times.shadow;
+    j["identical_to_culling_off"] = c.identical_to_baseline;
   }
   return j;
 }
@@ -136,12 +183,18 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
     throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
   plan.both = args.engine == "both";
   plan.engines = plan.both ? std::vector<std::string>{"kdtree", "embree"} : std::vector<std::string>{args.engine};
-  plan.lvb_mode = parse_lvb_mode(args.lvb);
+  plan.classes = args.lvb == "classes";
+  plan.lvb_mode = plan.classes ? LvbMode::kOff : parse_lvb_mode(args.lvb);
   plan.lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
-  if (args.engine == "embree") refuse_if_given(cmd, kd_option_names(), "Embree builds its own BVH (--engine embree)");
-  if (plan.lvb_mode == LvbMode::kOff) {
+  if (args.engine == "embree" && !plan.classes)
+    refuse_if_given(cmd, kd_option_names(), "Embree builds its own BVH (--engine embree)");
+  if (!plan.classes) refuse_if_given(cmd, {"--classes-depth"}, "only with --lvb classes");
+  if (plan.classes) {
+    // The classes need a kd-tree for their candidates even when Embree traces the rays.
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb classes (no leaf bits)");
+  } else if (plan.lvb_mode == LvbMode::kOff) {
     refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds", "--lvb-verify", "--lvb-baseline", "--lvb-debug-light"},
-                    "only with --lvb paper or exact");
+                    "only with --lvb paper, exact or classes");
   } else if (args.engine != "kdtree") {
     throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
   }
@@ -221,6 +274,7 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
           {"shadow_occluded", shadow.occluded},
           {"shadow_per_light", lights},
           {"lvb", run.lvb ? lvb_json(*run.lvb, s) : nlohmann::json(nullptr)},
+          {"classes", run.classes ? classes_json(*run.classes, s) : nlohmann::json(nullptr)},
           {"lvb_debug", run.debug_image.empty() ? nlohmann::json(nullptr) : debug_json(run)},
           {"hits",
            {{"primary", s.primary_hits}, {"reflection", s.reflection_hits}, {"refraction", s.refraction_hits},
@@ -275,6 +329,33 @@ std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
   return text + " (--lvb-baseline times it without LVB).";
 }
 
+std::string classes_summary(const ClassRun& c, const RenderStats& s) {
+  std::uint64_t lit = 0, shadowed = 0, traced = 0, wrong = 0;
+  for (const ClassLightCounts& k : c.counts) {
+    lit += k.decided_lit, shadowed += k.decided_shadowed, traced += k.traced;
+    wrong += k.wrong_lit + k.wrong_shadowed;
+  }
+  const std::uint64_t asked = lit + shadowed + traced;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Visibility classes (depth %d, %.3f s, %s): %s of %s shadow tests facing a light (%.2f%%) decided "
+                "without a ray (%s lit, %s shadowed); ",
+                c.depth, c.preprocess_seconds, memory_text(c.memory_bytes).c_str(), grouped(lit + shadowed).c_str(),
+                grouped(asked).c_str(), asked ? 100.0 * double(lit + shadowed) / double(asked) : 0.0,
+                grouped(lit).c_str(), grouped(shadowed).c_str());
+  std::string text = buf;
+  text += c.verified ? count_of(wrong, "wrong decision") + " (every decided test traced to check, in a separate pass)"
+                     : "wrong decisions not checked (--lvb-verify checks them)";
+  std::snprintf(buf, sizeof buf, "; shadow phase %.3f thread-seconds", s.times.shadow);
+  text += buf;
+  if (c.baseline) {
+    std::snprintf(buf, sizeof buf, ", %.3f without culling (image %s).", c.baseline->times.shadow,
+                  c.identical_to_baseline ? "identical" : "different");
+    return text + buf;
+  }
+  return text + " (--lvb-baseline times it without culling).";
+}
+
 void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, const RenderArgs& args,
                    const std::string& written) {
   const RenderStats& s = run.result.stats;
@@ -295,6 +376,7 @@ void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, con
                (unsigned long long)s.hits(), mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum,
                100 * t.shadow / sum, 100 * t.shading / sum, t.total());
   if (run.lvb) std::fprintf(out, " %s", lvb_summary(*run.lvb, s).c_str());
+  if (run.classes) std::fprintf(out, " %s", classes_summary(*run.classes, s).c_str());
   std::fprintf(out, " Wrote %s.\n", written.c_str());
   if (!run.debug_image.empty()) {
     const LightTestTotals& d = run.debug_totals;
@@ -362,6 +444,52 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
   run.lvb = std::move(lvb);
 }
 
+// A render on `engine` culled by the per-triangle visibility classes, computed here over a
+// kd-tree (which also verifies: it is exact). As with LVB, verification and the baseline are
+// separate passes, so the timed render's shadow time is culling's own.
+template <class Engine>
+void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& engine, const RenderOptions& options,
+                         const RenderArgs& args, EngineRun& run) {
+  ClassRun c;
+  c.depth = args.classes_depth;
+  c.verified = args.lvb_verify;
+  std::vector<Vec3f> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  ClassOptions co;
+  co.max_depth = args.classes_depth;
+  ClassResult classes;
+  {
+    Progress progress("visibility classes");
+    classes = compute_triangle_classes(tree, lights, co, [&progress](std::size_t done, std::size_t total) {
+      progress.update(done, total);
+    });
+  }
+  c.preprocess_seconds = classes.seconds;
+  c.memory_bytes = classes.table.memory_bytes();
+  const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
+  {
+    Progress progress("render " + run.engine + ", visibility classes");
+    const ClassShadowPolicy policy(classes.table, nullptr);
+    run.result = render(scene, engine, options, policy, progress_of(progress));
+    c.counts = policy.counts();
+  }
+  if (args.lvb_verify) {
+    Progress progress("render " + run.engine + ", verifying the classes");
+    RenderOptions plain = options;
+    plain.light_map = -1;
+    const ClassShadowPolicy checking(classes.table, &tree);
+    render(scene, engine, plain, checking, progress_of(progress));
+    c.counts = checking.counts();
+  }
+  if (args.lvb_baseline) {
+    Progress progress("render " + run.engine + ", culling off");
+    const RenderResult off = render(scene, engine, options, progress_of(progress));
+    c.baseline = off.stats;
+    c.identical_to_baseline = off.image.pixels == run.result.image.pixels;
+  }
+  run.classes = std::move(c);
+}
+
 void run_render(const CLI::App& cmd, const RenderArgs& args) {
   const RenderPlan plan = plan_render(cmd, args);
   const KdTreeConfig kd = kd_config(args.kd);  // unknown preset: error before loading
@@ -398,6 +526,16 @@ void run_render(const CLI::App& cmd, const RenderArgs& args) {
       run.output = images[i]->path();
       if (e == "kdtree" && plan.lvb_mode != LvbMode::kOff) {
         render_with_lvb(scene, triangles, kd, options, args, plan, run);
+      } else if (plan.classes) {
+        const KdTree tree = KdTree::build(triangles, kd);
+        if (e == "kdtree") {
+          run.build_seconds = tree.stats().build_seconds;
+          render_with_classes(scene, tree, tree, options, args, run);
+        } else {
+          const EmbreeScene embree(triangles, workers.count());
+          run.build_seconds = embree.build_seconds();
+          render_with_classes(scene, tree, embree, options, args, run);
+        }
       } else {
         Progress progress("render " + e);
         const auto update = [&progress](std::size_t done, std::size_t total) { progress.update(done, total); };
@@ -490,8 +628,12 @@ void register_render(CLI::App& app) {
   cmd->add_option("--tile-size", args->tile_size, "Tile edge in pixels")->check(CLI::Range(1, 4096))->capture_default_str();
   cmd->add_option("--json", args->json, "Write statistics as JSON to FILE (- for stdout)");
   auto* lvb = cmd->add_option_group("LVB", "Light visibility bit shadow-test culling (docs/lvb.md)");
-  lvb->add_option("--lvb", args->lvb, "off, paper (bit 0 skips the shadow ray) or exact (bit 0 tests the leaf's own triangles)")
-      ->check(CLI::IsMember({"off", "paper", "exact"}))->capture_default_str();
+  lvb->add_option("--lvb", args->lvb,
+                  "off, paper (bit 0 skips the shadow ray), exact (bit 0 tests the leaf's own triangles) or classes "
+                  "(per-triangle visibility classes: proven lit or shadowed parts need no ray; either engine)")
+      ->check(CLI::IsMember({"off", "paper", "exact", "classes"}))->capture_default_str();
+  lvb->add_option("--classes-depth", args->classes_depth, "--lvb classes: subdivision levels below each triangle")
+      ->check(CLI::Range(0, 12))->capture_default_str();
   lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");

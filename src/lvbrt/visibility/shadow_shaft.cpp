@@ -67,14 +67,14 @@ double ShadowShaft::support(const Vec3d& m) const {
 }
 
 Aabbd ShadowShaft::bounds() const {
-  Aabbd box;
+  Aabbd out;
   for (int axis = 0; axis < 3; ++axis) {
     Vec3d e{};
     e[axis] = 1;
-    box.lo[axis] = -support(-e);
-    box.hi[axis] = support(e);
+    out.lo[axis] = -support(-e);
+    out.hi[axis] = support(e);
   }
-  return box;
+  return out;
 }
 
 std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
