@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "lvbrt/base/file_bytes.h"
+#include "lvbrt/base/parse_number.h"
+#include "lvbrt/io/text_lines.h"
 
 namespace lvbrt {
 namespace {
@@ -70,13 +72,8 @@ struct Header {
   int end_line = 0;
 };
 
-// Tokens may hold any byte; keep messages short, printable and on one line.
-std::string quote(std::string_view s) {
-  std::string out = "'";
-  for (char c : s.substr(0, 40)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
-  if (s.size() > 40) out += "...";
-  return out + "'";
-}
+// Tokens may hold any byte; messages show at most 40 of them, escaped (base/error.h).
+std::string quote(std::string_view s) { return quote_text(s, 40); }
 
 std::string number_text(double d) {
   std::array<char, 32> buf{};
@@ -84,21 +81,7 @@ std::string number_text(double d) {
   return std::string(buf.data(), res.ptr);
 }
 
-constexpr bool is_blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
 constexpr bool is_space(char c) { return is_blank(c) || c == '\n'; }
-
-void split(std::string_view line, std::vector<std::string_view>& tokens) {
-  tokens.clear();
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && is_blank(line[i])) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !is_blank(line[i])) ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
-  }
-}
 
 [[noreturn]] void fail_at(const std::string& file, int line, const std::string& message) {
   throw InputError(FileLoc{file, line}, message);
@@ -124,10 +107,7 @@ class HeaderParser {
         if (line_ == 0) fail_at(file_, 1, "missing 'ply' magic");
         fail("missing end_header");
       }
-      const std::size_t nl = bytes_.find('\n', pos_);
-      const std::size_t stop = nl == std::string_view::npos ? bytes_.size() : nl;
-      split(bytes_.substr(pos_, stop - pos_), tok);  // a trailing '\r' is a blank: CRLF works
-      pos_ = stop == bytes_.size() ? stop : stop + 1;
+      split_blanks(next_line(bytes_, pos_), tok);  // a trailing '\r' is a blank: CRLF works
       ++line_;
       if (line_ == 1) {
         if (!bytes_.starts_with("ply") || tok.size() != 1 || tok[0] != "ply")
@@ -341,12 +321,13 @@ class AsciiSource : public Cursor {
   }
   double parse(const char* first, const char* last) const {
     const std::string_view token(first, static_cast<std::size_t>(last - first));
-    if (*first == '+' && last - first > 1 && first[1] != '+' && first[1] != '-') ++first;
     double value = 0;
-    const auto res = std::from_chars(first, last, value);
-    if (res.ptr != last || res.ec == std::errc::invalid_argument) fail("bad number " + quote(token));
-    if (res.ec == std::errc::result_out_of_range) fail("number out of range " + quote(token));
-    if (!std::isfinite(value)) fail("non-finite value " + quote(token));
+    switch (parse_double(token, value)) {
+      case NumberStatus::kOk: break;
+      case NumberStatus::kNotANumber: fail("bad number " + quote(token));
+      case NumberStatus::kOutOfRange: fail("number out of range " + quote(token));
+      case NumberStatus::kNonFinite: fail("non-finite value " + quote(token));
+    }
     return value;
   }
 
