@@ -155,6 +155,40 @@ TEST(ShadowShaft, PredicatesAgreeWithTheRenderersRays) {
               undecidable, rays);
 }
 
+// Margin cases at the rays' start (issue 24), at coordinates near 1, 1e3 and 1e6: a small lit
+// triangle with the light straight above and a parallel blocker over it. Each shadow ray
+// starts epsilon above the surface and is tested from tmin = epsilon along its direction,
+// about 2 epsilon up: a blocker at 1.8 epsilon lies between the offset origin and that first
+// point, so no ray meets it and the shaft must not call the triangle blocked; at 4 epsilon
+// every ray meets it and the shaft says so (the case is one the predicate can decide).
+TEST(ShadowShaft, BlockerBetweenTheOffsetOriginAndTheRaysStart) {
+  Sampler r{std::mt19937_64(24)};
+  for (const float k : {1.0f, 1e3f, 1e6f}) {
+    SCOPED_TRACE(k);
+    const Vec3f o{k, k, k};
+    const TriangleVertices t{o, o + Vec3f{0.01f * k, 0, 0}, o + Vec3f{0, 0, 0.01f * k}};
+    const Vec3f light = o + Vec3f{0.005f * k, 2 * k, 0.005f * k};
+    const float eps = ray_epsilon(t.a, t.a, t.b, t.c);  // the same for every point of t
+    const std::optional<ShadowShaft> w = make_shadow_shaft(t, {Vec3d(t.a), Vec3d(t.b), Vec3d(t.c)}, light);
+    ASSERT_TRUE(w);
+    for (const float height : {1.8f, 4.0f}) {
+      SCOPED_TRACE(height);
+      const float y = k + height * eps;
+      const TriangleVertices s{{o.x - 0.005f * k, y, o.z - 0.005f * k},
+                               {o.x + 0.03f * k, y, o.z - 0.005f * k},
+                               {o.x - 0.005f * k, y, o.z + 0.03f * k}};
+      const bool below_start = height < 2;
+      for (int i = 0; i < 200; ++i) {
+        const auto [u, v] = r.barycentric();
+        const std::optional<Ray> ray = shadow_ray(t, u, v, light);
+        ASSERT_TRUE(ray);
+        ASSERT_EQ(blocks(s, *ray), !below_start) << "sample " << i;
+      }
+      EXPECT_EQ(shaft_blocked_by(*w, s), !below_start);
+    }
+  }
+}
+
 TEST(ShadowShaft, NeighboursOfAFlatMeshNeverBlockIt) {
   // A 4x4 grid of coplanar triangles lit from above: every neighbour (coplanar, sharing an
   // edge or a corner) must be separated, or no mesh triangle could ever be LIT.
