@@ -472,9 +472,11 @@ TEST(TniFrame, CullingCountsEqualTheRenderersAndLvbNeverTracesMore) {
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {
       SCOPED_TRACE(spec + " " + to_string(mode));
       // The paper's convention (a ray for every light, behind the surface too) only for exact
-      // mode, where every test is a ray: shadow + leaf-only rays = every test.
+      // mode, where every test is a ray: shadow + leaf-only rays = every test; on the random
+      // soups, where culled tests behind the surface occur (and which are cheap under ASan).
+      const bool soup = spec.starts_with("random");
       for (bool skip : {true, false}) {
-        if (!skip && mode == LvbMode::kPaper) continue;
+        if (!skip && (mode == LvbMode::kPaper || !soup)) continue;
         cfg.frame.skip_backfacing_lights = skip;
         const FrameResult on = run(p, cfg, mode, false);
         std::uint64_t culled = 0, culled_facing = 0, tests = 0;
