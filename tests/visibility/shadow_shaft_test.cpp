@@ -173,6 +173,19 @@ TEST(ShadowShaft, NeighboursOfAFlatMeshNeverBlockIt) {
   }
 }
 
+TEST(ShadowShaft, SupportBothEqualsTheTwoSupports) {
+  Sampler r{std::mt19937_64(7)};
+  for (int i = 0; i < 1000; ++i) {
+    const TriangleVertices t{r.point(1), r.point(1), r.point(1)};
+    const std::optional<ShadowShaft> w = make_shadow_shaft(t, {Vec3d(t.a), Vec3d(t.b), Vec3d(t.c)}, r.point(4));
+    if (!w) continue;
+    const Vec3d m(r.point(1));
+    const auto [up, down] = w->support_both(m);
+    EXPECT_DOUBLE_EQ(up, w->support(m));
+    EXPECT_DOUBLE_EQ(down, w->support(-m));
+  }
+}
+
 TEST(ShadowShaft, LightInThePlaneIsNeverDecided) {
   const TriangleVertices t{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};
   EXPECT_FALSE(make_shadow_shaft(t, {Vec3d(t.a), Vec3d(t.b), Vec3d(t.c)}, Vec3f{3, 0, 3}));

@@ -43,7 +43,8 @@ bool separated_along(const ShadowShaft& w, const Candidate& c, const Vec3d& m, d
   const double p0 = dot(m, c.v[0]), p1 = dot(m, c.v[1]), p2 = dot(m, c.v[2]);
   const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
   const double gap = margin * len;
-  return lo > w.support(m) + gap || hi < -w.support(-m) - gap;
+  const auto [up, down] = w.support_both(m);
+  return lo > up + gap || hi < -down - gap;
 }
 
 }  // namespace
@@ -58,12 +59,29 @@ double ShadowShaft::start_support(const Vec3d& m) const {
   // A ray's first point is o + eps d, d the unit direction from o to the light. Over o in O,
   // m.d <= max m.(L - o) / |L - o|, with |L - o| between light_near and light_reach.
   const double toward = dot(m, light) + origin_support(-m);
-  const double md = toward >= 0 ? toward / light_near : toward / light_reach;
+  const double md = toward * (toward >= 0 ? inv_light_near : inv_light_reach);
   return origin_support(m) + (md >= 0 ? eps_hi * md : eps_lo * md);
 }
 
 double ShadowShaft::support(const Vec3d& m) const {
   return std::max(dot(m, light) + rho_light * norm1(m), start_support(m));
+}
+
+std::pair<double, double> ShadowShaft::support_both(const Vec3d& m) const {
+  // support(m) and support(-m) from one set of dot products (the separating-axis loop's cost).
+  const double ml = dot(m, light), mn = dot(m, normal), n1 = norm1(m);
+  const double p0 = dot(m, corner[0]), p1 = dot(m, corner[1]), p2 = dot(m, corner[2]);
+  const double hi = std::max({p0, p1, p2}), lo = std::min({p0, p1, p2});
+  const double origin_up = hi + (mn >= 0 ? eps_hi * mn : eps_lo * mn) + rho_origin * n1;     // origin_support(m)
+  const double origin_down = -lo + (mn <= 0 ? -eps_hi * mn : -eps_lo * mn) + rho_origin * n1;  // origin_support(-m)
+  const auto start = [&](double own, double opposite, double toward_light) {
+    const double toward = toward_light + opposite;
+    const double md = toward * (toward >= 0 ? inv_light_near : inv_light_reach);
+    return own + (md >= 0 ? eps_hi * md : eps_lo * md);
+  };
+  const double up = std::max(ml + rho_light * n1, start(origin_up, origin_down, ml));
+  const double down = std::max(-ml + rho_light * n1, start(origin_down, origin_up, -ml));
+  return {up, down};
 }
 
 Aabbd ShadowShaft::bounds() const {
@@ -115,6 +133,10 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   double near = std::numeric_limits<double>::infinity();
   for (const Vec3d& q : corners) near = std::min(near, dot(w.normal, l - q));
   w.light_near = near - w.eps_hi - 2 * w.rho_origin;
+  // Rounded so that m.d is never underestimated: up for the positive side (over light_near),
+  // down for the negative one (over light_reach).
+  w.inv_light_near = (1 / w.light_near) * (1 + 0x1p-50);
+  w.inv_light_reach = (1 / w.light_reach) * (1 - 0x1p-50);
 
   // The light must be on the normal's side by more than any of this rounding, or the
   // renderer's own front/back decision (and the offset's side) could differ from ours.
@@ -136,7 +158,27 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   return w;
 }
 
+// The cheap tests first, along the axes whose shaft support was computed once: the shaft's
+// box and its precomputed sides, with the margin of the largest scale a candidate can have
+// (its coordinates, the origin's, and their distance, which is at most their sum).
+bool quickly_separated(const ShadowShaft& w, const TriangleVertices& s) {
+  const Vec3d a = to_d(s.a), b = to_d(s.b), c = to_d(s.c);
+  const double scale = 2 * (std::max({abs_max(a), abs_max(b), abs_max(c)}) + w.origin_scale);
+  const double margin = kEdgeMargin * scale;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double lo = std::min({a[axis], b[axis], c[axis]}), hi = std::max({a[axis], b[axis], c[axis]});
+    if (lo > w.box.hi[axis] + margin || hi < w.box.lo[axis] - margin) return true;
+  }
+  for (std::size_t i = 0; i < w.prune_axis.size(); ++i) {
+    const Vec3d& m = w.prune_axis[i];
+    // The axes point out of the shaft, so only the candidate's low side can clear them.
+    if (std::min({dot(m, a), dot(m, b), dot(m, c)}) > w.prune_support[i] + margin) return true;
+  }
+  return false;
+}
+
 bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
+  if (quickly_separated(w, s)) return true;
   const Candidate c = candidate(w, s);
   const Vec3d e[3] = {c.v[1] - c.v[0], c.v[2] - c.v[1], c.v[0] - c.v[2]};
   // The candidate's plane: no ray crosses it, so the exact segment-end decisions settle it.

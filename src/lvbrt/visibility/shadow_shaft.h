@@ -9,6 +9,7 @@
 
 #include <array>
 #include <optional>
+#include <utility>
 
 #include "lvbrt/geometry/aabb.h"
 #include "lvbrt/geometry/triangle.h"
@@ -30,12 +31,15 @@ struct ShadowShaft {
   double origin_scale = 0;  ///< largest coordinate magnitude of an origin (for rounding margins)
   double light_reach = 0;   ///< largest distance from an origin to the light
   double light_near = 0;    ///< smallest distance from an origin to the light (> 0)
+  double inv_light_near = 0, inv_light_reach = 0;
   Aabbd box;                               ///< bounds()
   std::array<Vec3d, 4> prune_axis{};       ///< -normal and the three sides' outward normals
   std::array<double, 4> prune_support{};   ///< support() along each
 
   /// max over the shaft of m·x (m need not be unit).
   double support(const Vec3d& m) const;
+  /// {support(m), support(-m)}, computed together.
+  std::pair<double, double> support_both(const Vec3d& m) const;
   /// max over the origins O of m·x.
   double origin_support(const Vec3d& m) const;
   /// max over the rays' first points of m·x.

@@ -146,16 +146,19 @@ class Classifier {
                               const ShadowShaft& w, int depth, Scratch& s, Chunk& out, LightClassStats& st) {
     // s.lists[depth] holds the candidates of the part's parent (or the gathered ones).
     std::vector<std::uint32_t>& mine = s.lists[depth];
+    // A part that will not be split needs no candidate list: after the first candidate that
+    // may block, only an occluder blocking everything can still change its class.
+    const bool last = depth >= options_.max_depth || longest_edge(part) < options_.min_edge;
     std::size_t kept = 0;
     for (const std::uint32_t c : mine) {
       const TriangleVertices& tri = tree_.triangles()[c];
-      if (shaft_misses(w, tri)) continue;
+      if (!(last && kept > 0) && shaft_misses(w, tri)) continue;
       if (shaft_blocked_by(w, tri)) return leaf(ShadowClass::kShadowed, area(part), st);
-      mine[kept++] = c;
+      if (kept == 0 || !last) mine[kept++] = c;
     }
     mine.resize(kept);
     if (kept == 0) return leaf(ShadowClass::kLit, area(part), st);
-    if (depth >= options_.max_depth || longest_edge(part) < options_.min_edge) return leaf(ShadowClass::kTest, area(part), st);
+    if (last) return leaf(ShadowClass::kTest, area(part), st);
     if (out.nodes.size() + 4 > node_budget_) {
       out.budget_reached = true;
       return leaf(ShadowClass::kTest, area(part), st);
