@@ -1,5 +1,6 @@
-// `lvbrt bench lvb SCENE`: the shadow pass with LVB culling off, paper and exact against
-// Embree's rtcOccluded1, on the shadow tests a render makes, in one run (issue 5). Each pass
+// `lvbrt bench lvb SCENE`: the shadow pass with LVB culling off, paper and exact, and with the
+// per-triangle visibility classes on both engines, against Embree's rtcOccluded1, on the
+// shadow tests a render makes, in one run (issues 5 and 20). Each pass
 // works as the renderer's shadow phase does: per chunk of consecutive tests (about a tile's),
 // decide, gather the rays to trace, trace them with one batch call of the engine.
 
@@ -23,9 +24,12 @@
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/lvb/lvb_builder.h"
+#include "lvbrt/base/host_memory.h"
+#include "lvbrt/render/class_shadow_policy.h"
 #include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/ray_engine.h"
 #include "lvbrt/render/shadow_workload.h"
+#include "lvbrt/visibility/triangle_classes.h"
 #include "progress.h"
 
 namespace lvbrt::cli {
@@ -38,6 +42,8 @@ struct BenchLvbArgs {
   int max_depth = 0;
   int threads = 0;
   int repeats = 3;
+  int classes_depth = ClassOptions{}.max_depth;
+  bool no_classes = false;
   bool json = false;
 };
 
@@ -124,6 +130,19 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
   std::size_t bit_one = 0;  // the tests LVB still traces in full
   for (const ShadowTest& t : tests) bit_one += bits.table.bit(t.query.leaf, t.query.light) ? 1 : 0;
   const std::size_t n = tests.size();
+  std::vector<Vec3f> lights;
+  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  ClassOptions class_options;
+  class_options.max_depth = args.classes_depth;
+  const ClassResult classes = args.no_classes ? ClassResult{} : compute_triangle_classes(tree, lights, class_options);
+  const ClassShadowPolicy class_policy(classes.table, nullptr);
+  std::size_t class_traced = 0;  // the tests the classes leave to a ray
+  for (const ShadowTest& t : tests)
+    class_traced += args.no_classes || classes.table.lookup(t.query.triangle, t.query.light, t.query.u, t.query.v) == ShadowClass::kTest;
+  const auto by_classes = [&](std::size_t i, Ray& ray) {
+    ray = tests[i].ray;
+    return class_policy.decide(tests[i].query, ray);
+  };
 
   const KdTreeEngine kd(tree);
   const EmbreeEngine embree_engine(embree);
@@ -137,7 +156,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
   };
   Progress progress("bench lvb");
   std::uint64_t done = 0;
-  const std::uint64_t steps = 5 * static_cast<std::uint64_t>(args.repeats);
+  const std::uint64_t steps = (args.no_classes ? 5 : 7) * static_cast<std::uint64_t>(args.repeats);
   const std::function<void()> step = [&] { progress.update(++done, steps); };
   std::vector<PassTime> passes;
   std::vector<std::uint8_t> off, paper, exact, scratch;
@@ -154,7 +173,15 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
   passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_all)});
   const std::size_t embree_differences = count_differences(off, scratch);
   passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_bit_one)});
-  progress.finish();
+  std::vector<std::uint8_t> by_class_kd, by_class_embree;
+  if (!args.no_classes) {
+    passes.push_back({"kd-tree, classes", class_traced, best_pass_seconds(args.repeats, n, kd, by_class_kd, step, by_classes)});
+    passes.push_back({"Embree, classes", class_traced,
+                      best_pass_seconds(args.repeats, n, embree_engine, by_class_embree, step, by_classes)});
+    progress.finish();
+    if (count_differences(off, by_class_kd) != 0)
+      throw std::runtime_error("bench lvb: the visibility classes disagreed with the full shadow rays (a bug)");
+  }
   const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
   if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
 
@@ -165,7 +192,12 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     j.update({{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
               {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
               {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
-              {"embree_disagreements", embree_differences}, {"repeats", args.repeats}, {"host", host_json()}});
+              {"embree_disagreements", embree_differences}, {"repeats", args.repeats}, {"host", host_json()},
+              {"classes", args.no_classes ? nlohmann::json(nullptr)
+                                          : nlohmann::json{{"depth", args.classes_depth},
+                                                           {"preprocess_seconds", classes.seconds},
+                                                           {"memory_bytes", classes.table.memory_bytes()},
+                                                           {"decided_share", n ? 1.0 - double(class_traced) / double(n) : 0.0}}}});
     for (const PassTime& p : passes)
       j["passes"].push_back({{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
                              {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
@@ -179,6 +211,10 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
               to_string(bounds), count_of(static_cast<std::uint64_t>(threads), "thread").c_str());
   std::printf("LVB culls %.2f%% of the tests; paper mode answered %zu wrongly; Embree disagreed with the kd-tree on %zu\n",
               100 * culled, paper_wrong, embree_differences);
+  if (!args.no_classes)
+    std::printf("The visibility classes (depth %d, %.3f s, %s) decide %.2f%% of the tests without a ray, all as the full rays do\n",
+              args.classes_depth, classes.seconds, memory_text(classes.table.memory_bytes()).c_str(),
+              n ? 100.0 * (1.0 - double(class_traced) / double(n)) : 0.0);
   std::printf("%-20s %12s %10s %10s %12s\n", "", "full rays", "time", "vs off", "vs Embree");
   for (const PassTime& p : passes)
     std::printf("%-20s %12zu %8.3f s %9.2fx %11.2fx\n", p.name.c_str(), p.rays, p.seconds, base / p.seconds, peer / p.seconds);
@@ -189,7 +225,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
 
 void register_bench_lvb(CLI::App& bench) {
   auto args = std::make_shared<BenchLvbArgs>();
-  CLI::App* cmd = bench.add_subcommand("lvb", "Shadow pass with LVB off, paper and exact vs Embree rtcOccluded1, same tests, same threads");
+  CLI::App* cmd = bench.add_subcommand("lvb", "Shadow pass with LVB off, paper and exact and with the visibility classes vs Embree rtcOccluded1, same tests, same threads");
   add_scene_options(*cmd, args->scene);
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box for the bits: cell or tight")
@@ -197,6 +233,9 @@ void register_bench_lvb(CLI::App& bench) {
   cmd->add_option("--max-depth", args->max_depth, "Bounces whose hits also make shadow tests (0: primary only, as in the paper)")
       ->check(CLI::Range(0, 64))->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads, used as given (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--classes-depth", args->classes_depth, "Subdivision levels of the visibility classes' passes")
+      ->check(CLI::Range(0, 12))->capture_default_str();
+  cmd->add_flag("--no-classes", args->no_classes, "Leave out the visibility classes' passes (their preprocess is slow where lights are far)");
   cmd->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
   cmd->callback([args] { run_bench_lvb(*args); });

@@ -18,7 +18,7 @@ TEST(BenchCli, LvbShadowPassCountsMatchTheRender) {
   LVBRT_REQUIRE_CLI();
   // The city with tight boxes culls some tests even at this size (cornell culls none).
   const std::string scene = "builtin:city --width 48 --height 36 --kd-preset paper";
-  const CliRun bench = lvbrt::testing::run_lvbrt("bench lvb " + scene + " --lvb-bounds tight --repeats 1 --threads 2 --json");
+  const CliRun bench = lvbrt::testing::run_lvbrt("bench lvb " + scene + " --lvb-bounds tight --repeats 1 --threads 2 --no-classes --json");
   ASSERT_EQ(bench.status, 0) << bench.err;
   const nlohmann::json b = nlohmann::json::parse(bench.out);
   const auto json_path = std::filesystem::path(::testing::TempDir()) / ("lvbrt_bench_" + std::to_string(::getpid()) + ".json");
@@ -40,7 +40,7 @@ TEST(BenchCli, LvbShadowPassCountsMatchTheRender) {
   EXPECT_EQ(tests, facing);
   EXPECT_GT(culled, 0u);
   const nlohmann::json& p = b["passes"];
-  ASSERT_EQ(p.size(), 5u);
+  ASSERT_EQ(p.size(), 5u);  // --no-classes: the LVB passes only
   EXPECT_EQ(p[0]["rays_traced"].get<std::uint64_t>(), tests);               // off
   EXPECT_EQ(p[1]["rays_traced"].get<std::uint64_t>(), tests - culled);      // paper
   EXPECT_EQ(p[2]["rays_traced"], p[1]["rays_traced"]);                      // exact traces the same bit-1 rays
@@ -49,6 +49,25 @@ TEST(BenchCli, LvbShadowPassCountsMatchTheRender) {
   EXPECT_NEAR(b["culled_share"].get<double>(), double(culled) / double(tests), 1e-12);
   EXPECT_LE(b["paper_wrong_culls"].get<std::uint64_t>(), culled);
   for (const auto& pass : p) EXPECT_GT(pass["seconds"].get<double>(), 0.0);
+}
+
+TEST(BenchCli, LvbClassesPassesTraceWhatTheClassesLeave) {
+  LVBRT_REQUIRE_CLI();
+  const CliRun bench = lvbrt::testing::run_lvbrt(
+      "bench lvb builtin:cornell --width 48 --height 36 --repeats 1 --classes-depth 2 --json");
+  ASSERT_EQ(bench.status, 0) << bench.err;
+  const nlohmann::json b = nlohmann::json::parse(bench.out);
+  const nlohmann::json& p = b["passes"];
+  ASSERT_EQ(p.size(), 7u);
+  const std::uint64_t tests = b["shadow_tests"];
+  const double decided = b["classes"]["decided_share"];
+  EXPECT_GT(decided, 0.0);
+  EXPECT_EQ(p[5]["name"], "kd-tree, classes");
+  EXPECT_EQ(p[6]["name"], "Embree, classes");
+  EXPECT_EQ(p[5]["rays_traced"], p[6]["rays_traced"]);
+  EXPECT_NEAR(double(p[5]["rays_traced"].get<std::uint64_t>()), double(tests) * (1 - decided), 0.5);
+  EXPECT_EQ(b["classes"]["depth"], 2);
+  EXPECT_GT(b["classes"]["memory_bytes"].get<double>(), 0);
 }
 
 TEST(BenchCli, LvbRejectsBadOptions) {
