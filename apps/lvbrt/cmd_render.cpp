@@ -193,8 +193,8 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
     // The classes need a kd-tree for their candidates even when Embree traces the rays.
     refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb classes (no leaf bits)");
   } else if (plan.lvb_mode == LvbMode::kOff) {
-    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds", "--lvb-verify", "--lvb-baseline", "--lvb-debug-light"},
-                    "only with --lvb paper, exact or classes");
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "only with --lvb paper or exact");
+    refuse_if_given(cmd, {"--lvb-verify", "--lvb-baseline", "--lvb-debug-light"}, "only with --lvb paper, exact or classes");
   } else if (args.engine != "kdtree") {
     throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
   }
@@ -300,6 +300,23 @@ std::string grouped(std::uint64_t n) {
   return out;
 }
 
+// The end of a culling summary: the wrong decisions (when verified), the shadow phase's time,
+// and the time without culling (--lvb-baseline).
+std::string culling_tail(bool verified, std::uint64_t wrong, const char* how_checked, const RenderStats& s,
+                         const std::optional<RenderStats>& baseline, bool identical, const char* without) {
+  std::string text = verified ? count_of(wrong, "wrong decision") + " (" + how_checked + ", in a separate pass)"
+                              : "wrong decisions not checked (--lvb-verify checks them)";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "; shadow phase %.3f thread-seconds", s.times.shadow);
+  text += buf;
+  if (baseline) {
+    std::snprintf(buf, sizeof buf, ", %.3f without %s (image %s).", baseline->times.shadow, without,
+                  identical ? "identical" : "different");
+    return text + buf;
+  }
+  return text + " (--lvb-baseline times it without " + without + ").";
+}
+
 // What culling did, in one sentence: tests decided without a full ray, the wrong ones (when
 // verified), the shadow time with and without.
 std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
@@ -314,19 +331,8 @@ std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
                 to_string(lvb.mode), to_string(lvb.bounds), grouped(culled).c_str(), grouped(shadow.tests).c_str(),
                 shadow.tests ? 100.0 * double(culled) / double(shadow.tests) : 0.0,
                 lvb.mode == LvbMode::kExact ? "full ray (only the leaf's own triangles tested)" : "ray");
-  std::string text = buf;
-  if (lvb.verified)
-    text += count_of(wrong, "wrong decision") + " (every culled test traced in full to check, in a separate pass)";
-  else
-    text += "wrong decisions not checked (--lvb-verify checks them)";
-  std::snprintf(buf, sizeof buf, "; shadow phase %.3f thread-seconds", s.times.shadow);
-  text += buf;
-  if (lvb.baseline) {
-    std::snprintf(buf, sizeof buf, ", %.3f without LVB (image %s).", lvb.baseline->times.shadow,
-                  lvb.identical_to_baseline ? "identical" : "different");
-    return text + buf;
-  }
-  return text + " (--lvb-baseline times it without LVB).";
+  return buf + culling_tail(lvb.verified, wrong, "every culled test traced in full to check", s, lvb.baseline,
+                            lvb.identical_to_baseline, "LVB");
 }
 
 std::string classes_summary(const ClassRun& c, const RenderStats& s) {
@@ -343,17 +349,8 @@ std::string classes_summary(const ClassRun& c, const RenderStats& s) {
                 c.depth, c.preprocess_seconds, memory_text(c.memory_bytes).c_str(), grouped(lit + shadowed).c_str(),
                 grouped(asked).c_str(), asked ? 100.0 * double(lit + shadowed) / double(asked) : 0.0,
                 grouped(lit).c_str(), grouped(shadowed).c_str());
-  std::string text = buf;
-  text += c.verified ? count_of(wrong, "wrong decision") + " (every decided test traced to check, in a separate pass)"
-                     : "wrong decisions not checked (--lvb-verify checks them)";
-  std::snprintf(buf, sizeof buf, "; shadow phase %.3f thread-seconds", s.times.shadow);
-  text += buf;
-  if (c.baseline) {
-    std::snprintf(buf, sizeof buf, ", %.3f without culling (image %s).", c.baseline->times.shadow,
-                  c.identical_to_baseline ? "identical" : "different");
-    return text + buf;
-  }
-  return text + " (--lvb-baseline times it without culling).";
+  return buf + culling_tail(c.verified, wrong, "every decided test traced to check", s, c.baseline,
+                            c.identical_to_baseline, "culling");
 }
 
 void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, const RenderArgs& args,

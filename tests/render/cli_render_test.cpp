@@ -329,10 +329,10 @@ TEST(RenderOptions, OptionsThatWouldDoNothingAreRefused) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"--lvb-verify", "--lvb-verify: only with --lvb paper or exact"},
-      {"--lvb-baseline", "--lvb-baseline: only with --lvb paper or exact"},
+      {"--lvb-verify", "--lvb-verify: only with --lvb paper, exact or classes"},
+      {"--lvb-baseline", "--lvb-baseline: only with --lvb paper, exact or classes"},
       {"--lvb-bounds cell", "--lvb-bounds: only with --lvb paper or exact"},
-      {"--lvb-debug-light 0", "--lvb-debug-light: only with --lvb paper or exact"},
+      {"--lvb-debug-light 0", "--lvb-debug-light: only with --lvb paper, exact or classes"},
       {"--lvb paper --lvb-file x.lvb --kd-preset paper", "--kd-preset: the kd-tree comes from --lvb-file"},
       {"--lvb paper --lvb-file x.lvb --lvb-bounds cell", "--lvb-bounds: the bits' bounds come from --lvb-file"},
       {"--engine embree --kd-leaf-triangles 4", "--kd-leaf-triangles: Embree builds its own BVH (--engine embree)"},
