@@ -78,6 +78,7 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
                                 {"area_test", share.test},
                                 {"parts", {{"lit", s.parts_lit}, {"shadowed", s.parts_shadowed}, {"test", s.parts_test}}},
                                 {"splits", s.splits},
+                                {"merged", s.merged},
                                 {"candidates", s.candidates}});
     }
     write_stdout(j.dump(2) + '\n');

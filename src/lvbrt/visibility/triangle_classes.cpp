@@ -178,6 +178,15 @@ class Classifier {
       s.lists[depth + 1].assign(mine.begin(), mine.end());
       entries[k] = classify_part(t, parts[k], light, *sub, depth + 1, s, out, st);
     }
+    // Four parts of one class say no more than the whole part: drop the block (nothing was
+    // appended after it, as none of the four split).
+    if (std::all_of(entries.begin(), entries.end(), [&](std::uint32_t e) { return e == entries[0]; }) &&
+        !ClassTable::is_split(entries[0])) {
+      out.nodes.resize(4 * block);
+      --st.splits;
+      ++st.merged;
+      return entries[0];
+    }
     for (int k = 0; k < 4; ++k) out.nodes[4 * block + k] = entries[k];
     return static_cast<std::uint32_t>(block << 2) | ClassTable::kSplit;
   }
@@ -239,7 +248,7 @@ ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> 
       const LightClassStats& p = c.stats[l];
       s.area_lit += p.area_lit, s.area_shadowed += p.area_shadowed, s.area_test += p.area_test;
       s.parts_lit += p.parts_lit, s.parts_shadowed += p.parts_shadowed, s.parts_test += p.parts_test;
-      s.splits += p.splits, s.candidates += p.candidates;
+      s.splits += p.splits, s.merged += p.merged, s.candidates += p.candidates;
     }
     result.budget_reached |= c.budget_reached;
   }

@@ -62,7 +62,9 @@ class ClassTable {
 /// light and can be decided; the light's back sides are never asked), and part counts.
 struct LightClassStats {
   double area_lit = 0, area_shadowed = 0, area_test = 0;  ///< world-space area
-  std::uint64_t parts_lit = 0, parts_shadowed = 0, parts_test = 0, splits = 0;
+  std::uint64_t parts_lit = 0, parts_shadowed = 0, parts_test = 0;  ///< classified parts (before merging)
+  std::uint64_t splits = 0;  ///< parts stored as four children
+  std::uint64_t merged = 0;  ///< parts whose four children all had one class (stored whole)
   std::uint64_t candidates = 0;  ///< triangles tested against shafts (work measure)
 };
 
