@@ -8,9 +8,9 @@
 # the tests (docs/lvb.md, "Findings"); tight leaf boxes (the default) are the bounds that cull
 # anything at all here, and paper mode is the one that decides without any ray.
 # TODO(per-triangle visibility classes, issue 20): the classes exist (`lvbrt classes`: at depth
-# 3 they prove 70-85% of the city's lit-side area lit or shadowed) but render has no mode for
-# them yet, and their preprocess takes 16 s (depth 0) to 47 s (depth 3) on the city on 2 cores.
-# Once render can cull with them, render the city with them here instead of the leaf bits.
+# 3 they prove 70-85% of the city's lit-side area lit or shadowed) and `render --lvb classes`
+# culls with them, but their preprocess takes 16 s (depth 0) to 47 s (depth 3) on the city on
+# 2 cores. Once it is fast, render the city with them here instead of the leaf bits.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bash "$root/scripts/build.sh" "$root/build"
