@@ -331,7 +331,7 @@ TEST(RenderOptions, OptionsThatWouldDoNothingAreRefused) {
   const Case cases[] = {
       {"--lvb-verify", "--lvb-verify: only with --lvb paper, exact or classes"},
       {"--lvb-baseline", "--lvb-baseline: only with --lvb paper, exact or classes"},
-      {"--lvb-bounds cell", "--lvb-bounds: only with --lvb paper, exact or classes"},
+      {"--lvb-bounds cell", "--lvb-bounds: only with --lvb paper or exact"},
       {"--lvb-debug-light 0", "--lvb-debug-light: only with --lvb paper, exact or classes"},
       {"--lvb paper --lvb-file x.lvb --kd-preset paper", "--kd-preset: the kd-tree comes from --lvb-file"},
       {"--lvb paper --lvb-file x.lvb --lvb-bounds cell", "--lvb-bounds: the bits' bounds come from --lvb-file"},

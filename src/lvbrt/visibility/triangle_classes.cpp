@@ -146,16 +146,19 @@ class Classifier {
                               const ShadowShaft& w, int depth, Scratch& s, Chunk& out, LightClassStats& st) {
     // s.lists[depth] holds the candidates of the part's parent (or the gathered ones).
     std::vector<std::uint32_t>& mine = s.lists[depth];
+    // A part that will not be split needs no candidate list: after the first candidate that
+    // may block, only an occluder blocking everything can still change its class.
+    const bool last = depth >= options_.max_depth || longest_edge(part) < options_.min_edge;
     std::size_t kept = 0;
     for (const std::uint32_t c : mine) {
       const TriangleVertices& tri = tree_.triangles()[c];
-      if (shaft_misses(w, tri)) continue;
+      if (!(last && kept > 0) && shaft_misses(w, tri)) continue;
       if (shaft_blocked_by(w, tri)) return leaf(ShadowClass::kShadowed, area(part), st);
-      mine[kept++] = c;
+      if (kept == 0 || !last) mine[kept++] = c;
     }
     mine.resize(kept);
     if (kept == 0) return leaf(ShadowClass::kLit, area(part), st);
-    if (depth >= options_.max_depth || longest_edge(part) < options_.min_edge) return leaf(ShadowClass::kTest, area(part), st);
+    if (last) return leaf(ShadowClass::kTest, area(part), st);
     if (out.nodes.size() + 4 > node_budget_) {
       out.budget_reached = true;
       return leaf(ShadowClass::kTest, area(part), st);
@@ -174,6 +177,15 @@ class Classifier {
       }
       s.lists[depth + 1].assign(mine.begin(), mine.end());
       entries[k] = classify_part(t, parts[k], light, *sub, depth + 1, s, out, st);
+    }
+    // Four parts of one class say no more than the whole part: drop the block (nothing was
+    // appended after it, as none of the four split).
+    if (std::all_of(entries.begin(), entries.end(), [&](std::uint32_t e) { return e == entries[0]; }) &&
+        !ClassTable::is_split(entries[0])) {
+      out.nodes.resize(4 * block);
+      --st.splits;
+      ++st.merged;
+      return entries[0];
     }
     for (int k = 0; k < 4; ++k) out.nodes[4 * block + k] = entries[k];
     return static_cast<std::uint32_t>(block << 2) | ClassTable::kSplit;
@@ -236,7 +248,7 @@ ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> 
       const LightClassStats& p = c.stats[l];
       s.area_lit += p.area_lit, s.area_shadowed += p.area_shadowed, s.area_test += p.area_test;
       s.parts_lit += p.parts_lit, s.parts_shadowed += p.parts_shadowed, s.parts_test += p.parts_test;
-      s.splits += p.splits, s.candidates += p.candidates;
+      s.splits += p.splits, s.merged += p.merged, s.candidates += p.candidates;
     }
     result.budget_reached |= c.budget_reached;
   }
