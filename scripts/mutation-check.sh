@@ -3,8 +3,8 @@
 # scratch copy of the working tree, rebuilds it (Release) and runs the CTest labels the patch
 # names; a mutant is killed when a test fails. Prints one line per mutant and exits 1 when
 # any survives (or does not build, or a patch no longer applies). Run by hand or nightly,
-# not in .ci/run: 23 mutants take 32.5 min on 2 cores from a cold scratch folder, 8.3 min
-# once it is built and ccache is warm (docs/DECISIONS.md "Tests").
+# not in .ci/run: its 24 mutants take about 32 min on 2 cores from a cold scratch folder,
+# 10 min once it is built and ccache is warm (docs/DECISIONS.md "Tests").
 #
 # Usage: scripts/mutation-check.sh [NAME ...]     (default: every patch; NAME without .patch)
 # Environment: LVBRT_MUTATION_DIR  scratch folder (default ${TMPDIR:-/tmp}/lvbrt-mutation-<id>);
