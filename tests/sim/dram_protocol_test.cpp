@@ -20,6 +20,7 @@ using testing::DramBench;
 using testing::Gddr3Table;
 using testing::one_channel;
 using testing::ProtocolReport;
+using C = DramCommand;
 using Item = testing::DramDriver::Item;
 
 /// A request as the test wrote it: bank, row, column, bytes, kind and arrival.
@@ -56,6 +57,24 @@ struct LoggedRun {
     report = check_gddr3_log(Gddr3Table::of(cfg), bench->log, known);
   }
   std::vector<CommandRecord> of(DramCommand kind) const { return bench->commands(kind); }
+  /// Expects the commands of each listed kind at exactly these cycles.
+  void expect_cycles(std::initializer_list<std::pair<DramCommand, std::vector<Cycle>>> want) const {
+    for (const auto& [kind, at] : want) {
+      std::vector<Cycle> got;
+      for (const CommandRecord& c : of(kind)) got.push_back(c.cycle);
+      EXPECT_EQ(got, at) << "command kind " << static_cast<int>(kind);
+    }
+  }
+  /// Expects the n-th command of each listed kind bound exactly by these constraints.
+  struct Bound {
+    DramCommand kind;
+    std::size_t n;
+    std::set<std::string> by;
+  };
+  void expect_bound(std::initializer_list<Bound> want) const {
+    for (const Bound& b : want)
+      EXPECT_EQ(binding(b.kind, b.n), b.by) << "command kind " << static_cast<int>(b.kind) << " #" << b.n;
+  }
   Cycle done(std::uint64_t id) const { return bench->driver.done_.at(id); }
   // The constraints that bound the n-th command of `kind` exactly.
   std::set<std::string> binding(DramCommand kind, std::size_t n) const {
@@ -65,37 +84,28 @@ struct LoggedRun {
   }
 };
 
-std::vector<Cycle> cycles(const std::vector<CommandRecord>& cs) {
-  std::vector<Cycle> out;
-  for (const auto& c : cs) out.push_back(c.cycle);
-  return out;
-}
-
 #define EXPECT_PROTOCOL_OK(run) EXPECT_TRUE((run).report.ok()) << (run).report.summary()
 
 TEST(Gddr3Protocol, TheCheckersTableIsTheDocumentsAndTheSimulatorsDefault) {
   const Gddr3Table doc;  // typed in from tni-simulator.md §1.4
   const Gddr3Table sim = Gddr3Table::of(DramConfig{});
-  EXPECT_EQ(sim.nbk, doc.nbk);
-  EXPECT_EQ(sim.tCCD, doc.tCCD);
-  EXPECT_EQ(sim.tRRD, doc.tRRD);
-  EXPECT_EQ(sim.tRCD, doc.tRCD);
-  EXPECT_EQ(sim.tRAS, doc.tRAS);
-  EXPECT_EQ(sim.tRP, doc.tRP);
-  EXPECT_EQ(sim.tRC, doc.tRC);
-  EXPECT_EQ(sim.CL, doc.CL);
-  EXPECT_EQ(sim.WL, doc.WL);
-  EXPECT_EQ(sim.tCDLR, doc.tCDLR);
-  EXPECT_EQ(sim.tWR, doc.tWR);
-  EXPECT_EQ(sim.burst_length, doc.burst_length);
-  EXPECT_EQ(sim.data_command_ratio, doc.data_command_ratio);
+  using T = Gddr3Table;
+  const std::pair<const char*, std::uint64_t T::*> table[] = {
+      {"nbk", &T::nbk},   {"tCCD", &T::tCCD},   {"tRRD", &T::tRRD},
+      {"tRCD", &T::tRCD}, {"tRAS", &T::tRAS},   {"tRP", &T::tRP},
+      {"tRC", &T::tRC},   {"CL", &T::CL},       {"WL", &T::WL},
+      {"tCDLR", &T::tCDLR}, {"tWR", &T::tWR},   {"burst_length", &T::burst_length},
+      {"data_command_ratio", &T::data_command_ratio}};
+  for (const auto& [name, field] : table) EXPECT_EQ(sim.*field, doc.*field) << name;
   // The document's derived values (§1.4, "Derived at init").
-  EXPECT_EQ(doc.read_to_write(), 7u);
-  EXPECT_EQ(doc.write_to_read(), 15u);
-  EXPECT_EQ(doc.write_to_precharge(), 20u);
-  EXPECT_EQ(doc.activate_to_write(), 4u);
-  EXPECT_EQ(doc.read_to_precharge(), 2u);
-  EXPECT_EQ(doc.burst(), 2u);
+  struct Derived {
+    const char* name;
+    std::uint64_t got, want;
+  };
+  const Derived derived[] = {{"tRTW", doc.read_to_write(), 7},       {"tWTR", doc.write_to_read(), 15},
+                             {"tWTP", doc.write_to_precharge(), 20}, {"tRCDWR", doc.activate_to_write(), 4},
+                             {"tRTP", doc.read_to_precharge(), 2},   {"burst", doc.burst(), 2}};
+  for (const Derived& d : derived) EXPECT_EQ(d.got, d.want) << d.name;
 }
 
 // The checker itself: a legal hand-written log passes, and moving any one command a cycle
@@ -107,7 +117,6 @@ TEST(Gddr3Protocol, CheckerReportsEachConstraintBrokenByOneCycle) {
   reqs[2] = {0, 1, true, 1, 1, std::nullopt};   // bank 0 row 1, write
   reqs[3] = {1, 4, false, 1, 1, std::nullopt};  // bank 1 row 4, read
   reqs[4] = {0, 2, false, 1, 1, std::nullopt};  // bank 0 row 2, read (a conflict)
-  using C = DramCommand;
   const std::vector<CommandRecord> legal{
       {1, C::kActivate, 0, 1, 1},  {9, C::kActivate, 1, 4, 3},  {13, C::kRead, 0, 1, 1}, {15, C::kRead, 0, 1, 1},
       {21, C::kRead, 1, 4, 3},     {28, C::kWrite, 0, 1, 2},    {48, C::kPrecharge, 0, 1, 4},
@@ -165,18 +174,17 @@ TEST(Gddr3Protocol, CheckerReportsEachConstraintBrokenByOneCycle) {
 TEST(Gddr3Protocol, ClosedBankReadBoundByTrcdTccdAndCl) {
   const LoggedRun r(one_channel(), {{0, 3, 17, 0, 64, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), std::vector<Cycle>{1});
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{13, 15}));
+  r.expect_cycles({{C::kActivate, {1}}, {C::kRead, {13, 15}}});
   EXPECT_EQ(r.done(0), 27u);  // 15 + CL 10 + burst 2
-  EXPECT_TRUE(r.binding(DramCommand::kRead, 0).count("tRCD"));
-  EXPECT_TRUE(r.binding(DramCommand::kRead, 1).count("tCCD"));
+  EXPECT_TRUE(r.binding(C::kRead, 0).count("tRCD"));
+  EXPECT_TRUE(r.binding(C::kRead, 1).count("tCCD"));
 }
 
 TEST(Gddr3Protocol, SecondBankActivatesTrrdAfterTheFirst) {
   const LoggedRun r(one_channel(), {{0, 0, 1, 0, 32, false}, {0, 1, 1, 0, 32, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 9}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 1), (std::set<std::string>{"tRRD"}));
+  r.expect_cycles({{C::kActivate, {1, 9}}});
+  r.expect_bound({{C::kActivate, 1, {"tRRD"}}});
 }
 
 // A row conflict right after a 64 B read: PRE when tRAS allows (26), ACT tRP later (36,
@@ -184,12 +192,9 @@ TEST(Gddr3Protocol, SecondBankActivatesTrrdAfterTheFirst) {
 TEST(Gddr3Protocol, RowConflictBoundByTrasThenTrpAndTrc) {
   const LoggedRun r(one_channel(), {{0, 4, 1, 0, 64, false}, {0, 4, 2, 0, 64, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kPrecharge)), std::vector<Cycle>{26});
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 36}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{13, 15, 48, 50}));
+  r.expect_cycles({{C::kPrecharge, {26}}, {C::kActivate, {1, 36}}, {C::kRead, {13, 15, 48, 50}}});
   EXPECT_EQ(r.done(1), 62u);
-  EXPECT_EQ(r.binding(DramCommand::kPrecharge, 0), (std::set<std::string>{"tRAS"}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 1), (std::set<std::string>{"tRP", "tRC"}));
+  r.expect_bound({{C::kPrecharge, 0, {"tRAS"}}, {C::kActivate, 1, {"tRP", "tRC"}}});
 }
 
 TEST(Gddr3Protocol, LongerTrcBindsAloneOverTrp) {
@@ -197,9 +202,8 @@ TEST(Gddr3Protocol, LongerTrcBindsAloneOverTrp) {
   cfg.timing.tRC = 45;
   const LoggedRun r(cfg, {{0, 4, 1, 0, 64, false}, {0, 4, 2, 0, 64, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kPrecharge)), std::vector<Cycle>{26});
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 46}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 1), (std::set<std::string>{"tRC"}));
+  r.expect_cycles({{C::kPrecharge, {26}}, {C::kActivate, {1, 46}}});
+  r.expect_bound({{C::kActivate, 1, {"tRC"}}});
 }
 
 // A late row hit (visible at 41) reads at 41 and 43; the conflicting request's PRE then waits
@@ -207,10 +211,8 @@ TEST(Gddr3Protocol, LongerTrcBindsAloneOverTrp) {
 TEST(Gddr3Protocol, PrechargeAfterALateReadBoundByTrtp) {
   const LoggedRun r(one_channel(), {{0, 2, 5, 0, 64, false}, {40, 2, 5, 8, 64, false}, {40, 2, 6, 0, 64, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{13, 15, 41, 43, 67, 69}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kPrecharge)), std::vector<Cycle>{45});
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 55}));
-  EXPECT_EQ(r.binding(DramCommand::kPrecharge, 0), (std::set<std::string>{"tRTP"}));
+  r.expect_cycles({{C::kRead, {13, 15, 41, 43, 67, 69}}, {C::kPrecharge, {45}}, {C::kActivate, {1, 55}}});
+  r.expect_bound({{C::kPrecharge, 0, {"tRTP"}}});
 }
 
 // WR to a closed bank: tRCD - (WL + 1) = 4 after ACT; its data lands WL + burst later (14);
@@ -218,12 +220,10 @@ TEST(Gddr3Protocol, PrechargeAfterALateReadBoundByTrtp) {
 TEST(Gddr3Protocol, WriteBoundByTrcdwrAndWlReadBehindItByTwtr) {
   const LoggedRun r(one_channel(), {{0, 0, 1, 0, 32, true}, {0, 0, 1, 4, 32, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kWrite)), std::vector<Cycle>{5});
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), std::vector<Cycle>{20});
+  r.expect_cycles({{C::kWrite, {5}}, {C::kRead, {20}}});
   EXPECT_EQ(r.done(0), 14u);
   EXPECT_EQ(r.done(1), 32u);
-  EXPECT_EQ(r.binding(DramCommand::kWrite, 0), (std::set<std::string>{"tRCDWR"}));
-  EXPECT_EQ(r.binding(DramCommand::kRead, 0), (std::set<std::string>{"tWTR"}));
+  r.expect_bound({{C::kWrite, 0, {"tRCDWR"}}, {C::kRead, 0, {"tWTR"}}});
 }
 
 // RD, then WR to the same row tRTW = CL + BL/2 + 2 - WL = 7 later (20), then a conflict whose
@@ -231,13 +231,9 @@ TEST(Gddr3Protocol, WriteBoundByTrcdwrAndWlReadBehindItByTwtr) {
 TEST(Gddr3Protocol, WriteAfterReadBoundByTrtwPrechargeByTwr) {
   const LoggedRun r(one_channel(), {{0, 0, 1, 0, 32, false}, {0, 0, 1, 4, 32, true}, {0, 0, 2, 0, 32, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{13, 62}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kWrite)), std::vector<Cycle>{20});
-  EXPECT_EQ(cycles(r.of(DramCommand::kPrecharge)), std::vector<Cycle>{40});
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 50}));
+  r.expect_cycles({{C::kRead, {13, 62}}, {C::kWrite, {20}}, {C::kPrecharge, {40}}, {C::kActivate, {1, 50}}});
   EXPECT_EQ(r.done(1), 29u);
-  EXPECT_EQ(r.binding(DramCommand::kWrite, 0), (std::set<std::string>{"tRTW"}));
-  EXPECT_EQ(r.binding(DramCommand::kPrecharge, 0), (std::set<std::string>{"tWR"}));
+  r.expect_bound({{C::kWrite, 0, {"tRTW"}}, {C::kPrecharge, 0, {"tWR"}}});
 }
 
 TEST(Gddr3Protocol, LongerTccdBindsAloneOverTheBurst) {
@@ -245,9 +241,9 @@ TEST(Gddr3Protocol, LongerTccdBindsAloneOverTheBurst) {
   cfg.timing.tCCD = 4;
   const LoggedRun r(cfg, {{0, 3, 17, 0, 64, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{13, 17}));
+  r.expect_cycles({{C::kRead, {13, 17}}});
   EXPECT_EQ(r.done(0), 29u);
-  EXPECT_EQ(r.binding(DramCommand::kRead, 1), (std::set<std::string>{"tCCD"}));
+  r.expect_bound({{C::kRead, 1, {"tCCD"}}});
 }
 
 TEST(Gddr3Protocol, FifthActivateWaitsForTheFourActivateWindow) {
@@ -257,8 +253,8 @@ TEST(Gddr3Protocol, FifthActivateWaitsForTheFourActivateWindow) {
   for (std::uint32_t b = 0; b < 5; ++b) reqs.push_back({0, b, 3, 0, 32, false});
   const LoggedRun r(cfg, reqs);
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{1, 9, 17, 25, 43}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 4), (std::set<std::string>{"tFAW"}));
+  r.expect_cycles({{C::kActivate, {1, 9, 17, 25, 43}}});
+  r.expect_bound({{C::kActivate, 4, {"tFAW"}}});
 }
 
 // Refresh every tREFI = 700, tRFC = 60. With nothing open when it is due, REF comes exactly
@@ -270,11 +266,8 @@ TEST(Gddr3Protocol, IdleChannelRefreshesAtTrefi) {
   cfg.timing.tRFC = 60;
   const LoggedRun r(cfg, {{750, 2, 3, 0, 32, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kRefresh)), std::vector<Cycle>{700});
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), std::vector<Cycle>{760});
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), std::vector<Cycle>{772});
-  EXPECT_EQ(r.binding(DramCommand::kRefresh, 0), (std::set<std::string>{"tREFI"}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 0), (std::set<std::string>{"tRFC"}));
+  r.expect_cycles({{C::kRefresh, {700}}, {C::kActivate, {760}}, {C::kRead, {772}}});
+  r.expect_bound({{C::kRefresh, 0, {"tREFI"}}, {C::kActivate, 0, {"tRFC"}}});
 }
 
 // The first refresh finds bank 0 open: PRE at 700, REF tRP later (710); a request seen at 706
@@ -289,15 +282,15 @@ TEST(Gddr3Protocol, RefreshClosesOpenBanksThenBlocksActivatesForTrfc) {
   cfg.timing.tRFC = 60;
   const LoggedRun r(cfg, {{100, 0, 1, 0, 32, false}, {705, 0, 1, 0, 32, false}, {1390, 5, 9, 0, 32, false}});
   EXPECT_PROTOCOL_OK(r);
-  EXPECT_EQ(cycles(r.of(DramCommand::kPrecharge)), (std::vector<Cycle>{700, 1400, 1416}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kRefresh)), (std::vector<Cycle>{710, 1426}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kActivate)), (std::vector<Cycle>{101, 770, 1391, 1486}));
-  EXPECT_EQ(cycles(r.of(DramCommand::kRead)), (std::vector<Cycle>{113, 782, 1498}));
-  EXPECT_EQ(r.binding(DramCommand::kRefresh, 0), (std::set<std::string>{"tRP"}));
-  EXPECT_EQ(r.binding(DramCommand::kRefresh, 1), (std::set<std::string>{"tRP", "tRC"}));
-  EXPECT_EQ(r.binding(DramCommand::kPrecharge, 2), (std::set<std::string>{"tRAS"}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 1), (std::set<std::string>{"tRFC"}));
-  EXPECT_EQ(r.binding(DramCommand::kActivate, 3), (std::set<std::string>{"tRFC"}));
+  r.expect_cycles({{C::kPrecharge, {700, 1400, 1416}},
+                   {C::kRefresh, {710, 1426}},
+                   {C::kActivate, {101, 770, 1391, 1486}},
+                   {C::kRead, {113, 782, 1498}}});
+  r.expect_bound({{C::kRefresh, 0, {"tRP"}},
+                  {C::kRefresh, 1, {"tRP", "tRC"}},
+                  {C::kPrecharge, 2, {"tRAS"}},
+                  {C::kActivate, 1, {"tRFC"}},
+                  {C::kActivate, 3, {"tRFC"}}});
 }
 
 // Mixed random traffic on one channel: reads and writes of 32-128 B to few rows per bank
