@@ -154,9 +154,21 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
     if (dot(m, corners[(i + 2) % 3] - q0) > 0) m = -m;
     w.prune_axis[i + 1] = m;
   }
-  for (std::size_t i = 0; i < w.prune_axis.size(); ++i) w.prune_support[i] = w.support(w.prune_axis[i]);
+  for (std::size_t i = 0; i < w.prune_axis.size(); ++i) {
+    const auto [up, down] = w.support_both(w.prune_axis[i]);
+    w.prune_support[i] = up;
+    w.prune_low[i] = -down;
+  }
+  const Vec3d centroid = (corners[0] + corners[1] + corners[2]) * (1.0 / 3);
+  for (int i = 0; i < 7; ++i) {
+    const Vec3d base = i < 3 ? corners[i] : i < 6 ? (corners[i - 3] + corners[(i - 2) % 3]) * 0.5 : centroid;
+    const Vec3d o = base + w.normal * w.eps_hi;
+    w.probe[i] = o + normalize(l - o) * w.eps_hi;
+  }
   return w;
 }
+
+namespace {
 
 // The cheap tests first, along the axes whose shaft support was computed once: the shaft's
 // box and its precomputed sides, with the margin of the largest scale a candidate can have
@@ -171,14 +183,70 @@ bool quickly_separated(const ShadowShaft& w, const TriangleVertices& s) {
   }
   for (std::size_t i = 0; i < w.prune_axis.size(); ++i) {
     const Vec3d& m = w.prune_axis[i];
-    // The axes point out of the shaft, so only the candidate's low side can clear them.
-    if (std::min({dot(m, a), dot(m, b), dot(m, c)}) > w.prune_support[i] + margin) return true;
+    const double pa = dot(m, a), pb = dot(m, b), pc = dot(m, c);
+    if (std::min({pa, pb, pc}) > w.prune_support[i] + margin || std::max({pa, pb, pc}) < w.prune_low[i] - margin)
+      return true;
   }
   return false;
 }
 
+}  // namespace
+
+namespace {
+
+// Where the segments from the probes (shadow_shaft.h) to the light cross a candidate: the
+// candidate's plane and, through the light, the planes of its edges oriented inward.
+struct ProbeCrossing {
+  Vec3d v0, n;
+  double light_side;
+  std::array<Vec3d, 3> edge_plane;  // through the light and edge i, positive toward the triangle
+  Vec3d edge_origin[3];
+  bool usable;
+
+  ProbeCrossing(const ShadowShaft& w, const TriangleVertices& s) {
+    const Vec3d v[3] = {to_d(s.a), to_d(s.b), to_d(s.c)};
+    v0 = v[0];
+    n = cross(v[1] - v[0], v[2] - v[0]);
+    light_side = dot(n, w.light - v0);
+    usable = light_side != 0;
+    for (int i = 0; i < 3; ++i) {
+      edge_origin[i] = v[i];
+      Vec3d m = cross(v[(i + 1) % 3] - v[i], w.light - v[i]);
+      const double opposite = dot(m, v[(i + 2) % 3] - v[i]);
+      if (opposite < 0) m = -m;
+      usable &= opposite != 0;
+      edge_plane[i] = m;
+    }
+  }
+  // 1: the segment from p to the light crosses the triangle strictly inside (beyond its plane,
+  // inside its edges); -1: it misses the closed triangle; 0: within rounding of either.
+  // Rounding here is ~2^-50 of the magnitudes; the predicates' margins are 2^-18, so only a
+  // candidate within far less than their margin of the probe's segment could be misjudged.
+  int crosses(const Vec3d& p) const {
+    const double side = dot(n, p - v0);
+    if ((side > 0) == (light_side > 0) || side == 0) return -1;
+    int result = 1;
+    for (int i = 0; i < 3; ++i) {
+      const double inside = dot(edge_plane[i], p - edge_origin[i]);
+      if (inside < 0) return -1;
+      if (inside == 0) result = 0;
+    }
+    return result;
+  }
+};
+
+}  // namespace
+
 bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
   if (quickly_separated(w, s)) return true;
+  // A candidate that a probe's segment (inside the shaft) crosses cannot be separated from it
+  // by any axis below, margins or not: skip them. Most candidates that reach this point are such.
+  {
+    const ProbeCrossing probes(w, s);
+    if (probes.usable)
+      for (const Vec3d& p : w.probe)
+        if (probes.crosses(p) > 0) return false;
+  }
   const Candidate c = candidate(w, s);
   const Vec3d e[3] = {c.v[1] - c.v[0], c.v[2] - c.v[1], c.v[0] - c.v[2]};
   // The candidate's plane: no ray crosses it, so the exact segment-end decisions settle it.
@@ -209,7 +277,15 @@ bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
   return false;
 }
 
+
 bool shaft_blocked_by(const ShadowShaft& w, const TriangleVertices& s) {
+  // A blocker stops every ray strictly inside, those of the probes too: a cheap necessary test.
+  {
+    const ProbeCrossing probes(w, s);
+    if (!probes.usable) return false;
+    for (const Vec3d& p : w.probe)
+      if (probes.crosses(p) < 0) return false;
+  }
   const Candidate c = candidate(w, s);
   const Vec3d raw = cross(c.v[1] - c.v[0], c.v[2] - c.v[0]);
   const double len = length(raw);
@@ -261,7 +337,9 @@ bool shaft_excludes_box(const ShadowShaft& w, const Aabbf& box) {
     const Vec3d& m = w.prune_axis[i];
     const double box_min = (m.x >= 0 ? m.x * lo.x : m.x * hi.x) + (m.y >= 0 ? m.y * lo.y : m.y * hi.y) +
                            (m.z >= 0 ? m.z * lo.z : m.z * hi.z);
-    if (box_min > w.prune_support[i] + margin) return true;
+    const double box_max = (m.x >= 0 ? m.x * hi.x : m.x * lo.x) + (m.y >= 0 ? m.y * hi.y : m.y * lo.y) +
+                           (m.z >= 0 ? m.z * hi.z : m.z * lo.z);
+    if (box_min > w.prune_support[i] + margin || box_max < w.prune_low[i] - margin) return true;
   }
   return false;
 }

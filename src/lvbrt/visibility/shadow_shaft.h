@@ -35,6 +35,10 @@ struct ShadowShaft {
   Aabbd box;                               ///< bounds()
   std::array<Vec3d, 4> prune_axis{};       ///< -normal and the three sides' outward normals
   std::array<double, 4> prune_support{};   ///< support() along each
+  std::array<double, 4> prune_low{};       ///< -support(-axis): the shaft's low end along each
+  /// First points of seven of the rays (from the corners, the edge midpoints and the centroid,
+  /// offset by eps_hi): each segment from one to the light lies in the shaft.
+  std::array<Vec3d, 7> probe{};
 
   /// max over the shaft of m·x (m need not be unit).
   double support(const Vec3d& m) const;
