@@ -36,15 +36,75 @@ Candidate candidate(const ShadowShaft& w, const TriangleVertices& s) {
   return c;
 }
 
-// The candidate lies beyond the shaft along m (either way) by more than `margin`·|m|.
+// support_both's arithmetic on axes given by components of type T: double for one axis,
+// V4 for four axes in SIMD lanes (the separating-axis test's nine-axis groups).
+using V4 = double __attribute__((vector_size(32)));
+using M4 = std::int64_t __attribute__((vector_size(32)));  // lanes are 0 or -1
+
+template <class T>
+T lane_max(T a, T b) { return a > b ? a : b; }
+template <class T>
+T lane_min(T a, T b) { return a < b ? a : b; }
+template <class T>
+T lane_abs(T a) { return a < 0 ? -a : a; }
+
+template <class T>
+struct Axes {
+  T x, y, z;
+  T dot(const Vec3d& v) const { return x * v.x + y * v.y + z * v.z; }
+};
+
+template <class T>
+std::pair<T, T> support_pair(const ShadowShaft& w, const Axes<T>& m) {
+  const T ml = m.dot(w.light), mn = m.dot(w.normal), n1 = lane_abs(m.x) + lane_abs(m.y) + lane_abs(m.z);
+  const T p0 = m.dot(w.corner[0]), p1 = m.dot(w.corner[1]), p2 = m.dot(w.corner[2]);
+  const T hi = lane_max(lane_max(p0, p1), p2), lo = lane_min(lane_min(p0, p1), p2);
+  const T origin_up = hi + (mn >= 0 ? w.eps_hi * mn : w.eps_lo * mn) + w.rho_origin * n1;     // origin_support(m)
+  const T origin_down = -lo + (mn <= 0 ? -w.eps_hi * mn : -w.eps_lo * mn) + w.rho_origin * n1;  // origin_support(-m)
+  const auto start = [&](T own, T opposite, T toward_light) {
+    const T toward = toward_light + opposite;
+    const T md = toward * (toward >= 0 ? T{} + w.inv_light_near : T{} + w.inv_light_reach);
+    return own + (md >= 0 ? w.eps_hi * md : w.eps_lo * md);
+  };
+  const T up = lane_max(ml + w.rho_light * n1, start(origin_up, origin_down, ml));
+  const T down = lane_max(-ml + w.rho_light * n1, start(origin_down, origin_up, -ml));
+  return {up, down};
+}
+
+// The candidate lies beyond the shaft along m (either way) by more than `margin`·|m|, per lane.
+template <class T>
+auto separated_lanes(const ShadowShaft& w, const Candidate& c, const Axes<T>& m, double margin) {
+  const T p0 = m.dot(c.v[0]), p1 = m.dot(c.v[1]), p2 = m.dot(c.v[2]);
+  const T lo = lane_min(lane_min(p0, p1), p2), hi = lane_max(lane_max(p0, p1), p2);
+  const auto [up, down] = support_pair(w, m);
+  // The gap beyond either side must exceed margin·|m|: compared squared, without a root.
+  const T beyond = lane_max(lo - up, -down - hi);
+  const T len2 = m.x * m.x + m.y * m.y + m.z * m.z;
+  return (beyond > 0) & (beyond * beyond > margin * margin * len2) & (len2 > 0);
+}
+
 bool separated_along(const ShadowShaft& w, const Candidate& c, const Vec3d& m, double margin) {
-  const double len = length(m);
-  if (!(len > 0)) return false;
-  const double p0 = dot(m, c.v[0]), p1 = dot(m, c.v[1]), p2 = dot(m, c.v[2]);
-  const double lo = std::min({p0, p1, p2}), hi = std::max({p0, p1, p2});
-  const double gap = margin * len;
-  const auto [up, down] = w.support_both(m);
-  return lo > up + gap || hi < -down - gap;
+  return separated_lanes(w, c, Axes<double>{m.x, m.y, m.z}, margin);
+}
+
+// separated_along for the nine axes cross(a[i], e[j]), four lanes at a time.
+bool separated_along_any(const ShadowShaft& w, const Candidate& c, const std::array<Vec3d, 3>& a,
+                         const Vec3d (&e)[3], double margin) {
+  // Lane k of batch b is axis 4b + k of the nine (i = axis / 3, j = axis % 3); lanes past the
+  // ninth repeat the last axis.
+  for (int b = 0; b < 3; ++b) {
+    Vec3d mk[4];
+    for (int k = 0; k < 4; ++k) {
+      const int axis = std::min(4 * b + k, 8);
+      mk[k] = cross(a[axis / 3], e[axis % 3]);
+    }
+    const Axes<V4> m{V4{mk[0].x, mk[1].x, mk[2].x, mk[3].x}, V4{mk[0].y, mk[1].y, mk[2].y, mk[3].y},
+                     V4{mk[0].z, mk[1].z, mk[2].z, mk[3].z}};
+    const M4 separated = separated_lanes(w, c, m, margin);
+    for (int k = 0; k < 4; ++k)
+      if (separated[k]) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -69,19 +129,7 @@ double ShadowShaft::support(const Vec3d& m) const {
 
 std::pair<double, double> ShadowShaft::support_both(const Vec3d& m) const {
   // support(m) and support(-m) from one set of dot products (the separating-axis loop's cost).
-  const double ml = dot(m, light), mn = dot(m, normal), n1 = norm1(m);
-  const double p0 = dot(m, corner[0]), p1 = dot(m, corner[1]), p2 = dot(m, corner[2]);
-  const double hi = std::max({p0, p1, p2}), lo = std::min({p0, p1, p2});
-  const double origin_up = hi + (mn >= 0 ? eps_hi * mn : eps_lo * mn) + rho_origin * n1;     // origin_support(m)
-  const double origin_down = -lo + (mn <= 0 ? -eps_hi * mn : -eps_lo * mn) + rho_origin * n1;  // origin_support(-m)
-  const auto start = [&](double own, double opposite, double toward_light) {
-    const double toward = toward_light + opposite;
-    const double md = toward * (toward >= 0 ? inv_light_near : inv_light_reach);
-    return own + (md >= 0 ? eps_hi * md : eps_lo * md);
-  };
-  const double up = std::max(ml + rho_light * n1, start(origin_up, origin_down, ml));
-  const double down = std::max(-ml + rho_light * n1, start(origin_down, origin_up, -ml));
-  return {up, down};
+  return support_pair(*this, Axes<double>{m.x, m.y, m.z});
 }
 
 Aabbd ShadowShaft::bounds() const {
@@ -89,8 +137,9 @@ Aabbd ShadowShaft::bounds() const {
   for (int axis = 0; axis < 3; ++axis) {
     Vec3d e{};
     e[axis] = 1;
-    out.lo[axis] = -support(-e);
-    out.hi[axis] = support(e);
+    const auto [up, down] = support_both(e);
+    out.lo[axis] = -down;
+    out.hi[axis] = up;
   }
   return out;
 }
@@ -249,31 +298,25 @@ bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
   }
   const Candidate c = candidate(w, s);
   const Vec3d e[3] = {c.v[1] - c.v[0], c.v[2] - c.v[1], c.v[0] - c.v[2]};
-  // The candidate's plane: no ray crosses it, so the exact segment-end decisions settle it.
-  const Vec3d ns = cross(e[0], c.v[2] - c.v[0]);
-  if (separated_along(w, c, ns, kPlaneMargin * c.scale)) return true;
-  // Behind the lit triangle's own plane (coplanar and convex neighbours).
-  if (separated_along(w, c, w.normal, kNormalAxisMargin * c.scale)) return true;
   const double margin = kEdgeMargin * c.scale;
-  // The shaft's sides through the light and an edge of the (sub-)triangle.
+  // The separating axis theorem's full set for the unwidened shaft, the axes that separate
+  // most candidates first (counted on kitchen_paper): the candidate's edges against the
+  // shaft's edges toward the light,
+  const std::array<Vec3d, 3> lateral{w.light - w.corner[0], w.light - w.corner[1], w.light - w.corner[2]};
+  if (separated_along_any(w, c, lateral, e, margin)) return true;
+  // the candidate's plane (no ray crosses it, so the exact segment-end decisions settle it),
+  if (separated_along(w, c, cross(e[0], c.v[2] - c.v[0]), kPlaneMargin * c.scale)) return true;
+  // the lit triangle's own plane (coplanar and convex neighbours behind it),
+  if (separated_along(w, c, w.normal, kNormalAxisMargin * c.scale)) return true;
+  // the shaft's sides through the light and an edge of the (sub-)triangle,
   for (int i = 0; i < 3; ++i) {
     const Vec3d& q0 = w.corner[i];
     const Vec3d& q1 = w.corner[(i + 1) % 3];
     if (separated_along(w, c, cross(q1 - q0, w.light - q0), margin)) return true;
   }
-  // Edge-edge axes: the candidate's edges against the shaft's edges toward the light, then
-  // against the (sub-)triangle's edges (with the face normals, the separating axis theorem's
-  // full set for the unwidened shaft).
-  for (int i = 0; i < 3; ++i) {
-    const Vec3d lateral = w.light - w.corner[i];
-    for (int j = 0; j < 3; ++j)
-      if (separated_along(w, c, cross(lateral, e[j]), margin)) return true;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const Vec3d te = w.corner[(i + 1) % 3] - w.corner[i];
-    for (int j = 0; j < 3; ++j)
-      if (separated_along(w, c, cross(te, e[j]), margin)) return true;
-  }
+  // and the candidate's edges against the (sub-)triangle's.
+  const std::array<Vec3d, 3> sides{w.corner[1] - w.corner[0], w.corner[2] - w.corner[1], w.corner[0] - w.corner[2]};
+  if (separated_along_any(w, c, sides, e, margin)) return true;
   return false;
 }
 

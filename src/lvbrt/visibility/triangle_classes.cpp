@@ -70,6 +70,11 @@ struct Scratch {
   std::uint32_t round = 0;
   std::vector<std::pair<std::uint32_t, Aabbf>> stack;
   std::vector<std::vector<std::uint32_t>> lists;  // candidates per subdivision depth
+  // The last blocker found for the current light, tried first on every part: neighbouring
+  // triangles and parts are often shadowed by one occluder. Only a shortcut: any blocker is in
+  // the candidate list too, so the classes do not depend on it.
+  std::uint32_t blocker_hint = kNoHint;
+  static constexpr std::uint32_t kNoHint = ~std::uint32_t{0};
 };
 
 // A chunk of triangles classified by one task, with its own node pool (merged in order).
@@ -90,6 +95,7 @@ class Classifier {
     const Corners whole{Vec3d(t.a), Vec3d(t.b), Vec3d(t.c)};
     const std::optional<ShadowShaft> shaft = make_shadow_shaft(t, whole, light);
     if (!shaft) return leaf(ShadowClass::kTest, area(whole), st);
+    if (hinted_blocker(*shaft, s)) return leaf(ShadowClass::kShadowed, area(whole), st);
     if (s.lists.size() < std::size_t(options_.max_depth) + 1) s.lists.resize(options_.max_depth + 1);
     gather(*shaft, s, s.lists[0]);
     st.candidates += s.lists[0].size();
@@ -97,6 +103,10 @@ class Classifier {
   }
 
  private:
+  bool hinted_blocker(const ShadowShaft& w, const Scratch& s) const {
+    return s.blocker_hint != Scratch::kNoHint && shaft_blocked_by(w, tree_.triangles()[s.blocker_hint]);
+  }
+
   std::uint32_t leaf(ShadowClass c, double a, LightClassStats& st) {
     switch (c) {
       case ShadowClass::kLit: st.area_lit += a, ++st.parts_lit; break;
@@ -146,6 +156,7 @@ class Classifier {
                               const ShadowShaft& w, int depth, Scratch& s, Chunk& out, LightClassStats& st) {
     // s.lists[depth] holds the candidates of the part's parent (or the gathered ones).
     std::vector<std::uint32_t>& mine = s.lists[depth];
+    if (depth > 0 && hinted_blocker(w, s)) return leaf(ShadowClass::kShadowed, area(part), st);
     // A part that will not be split needs no candidate list: after the first candidate that
     // may block, only an occluder blocking everything can still change its class.
     const bool last = depth >= options_.max_depth || longest_edge(part) < options_.min_edge;
@@ -153,7 +164,10 @@ class Classifier {
     for (const std::uint32_t c : mine) {
       const TriangleVertices& tri = tree_.triangles()[c];
       if (!(last && kept > 0) && shaft_misses(w, tri)) continue;
-      if (shaft_blocked_by(w, tri)) return leaf(ShadowClass::kShadowed, area(part), st);
+      if (shaft_blocked_by(w, tri)) {
+        s.blocker_hint = c;
+        return leaf(ShadowClass::kShadowed, area(part), st);
+      }
       if (kept == 0 || !last) mine[kept++] = c;
     }
     mine.resize(kept);
@@ -220,10 +234,12 @@ ClassResult compute_triangle_classes(const KdTree& tree, std::span<const Vec3f> 
       c.roots.resize(light_count * (last - first));
       c.stats.resize(light_count);
       Classifier classifier(tree, options, budget_per_chunk);
-      for (std::size_t l = 0; l < light_count; ++l)
+      for (std::size_t l = 0; l < light_count; ++l) {
+        s.blocker_hint = Scratch::kNoHint;
         for (std::size_t t = first; t < last; ++t)
           c.roots[l * (last - first) + (t - first)] =
               classifier.classify(static_cast<std::uint32_t>(t), lights[l], s, c, c.stats[l]);
+      }
       if (progress) progress(done += last - first, n);
     }
   });
