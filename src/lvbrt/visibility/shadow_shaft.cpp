@@ -246,37 +246,39 @@ namespace {
 // Where the segments from the probes (shadow_shaft.h) to the light cross a candidate: the
 // candidate's plane and, through the light, the planes of its edges oriented inward.
 struct ProbeCrossing {
-  Vec3d v0, n;
+  std::array<Vec3d, 3> v;
+  Vec3d n;
   double light_side;
-  std::array<Vec3d, 3> edge_plane;  // through the light and edge i, positive toward the triangle
-  Vec3d edge_origin[3];
-  bool usable;
+  std::array<Vec3d, 3> edge_plane{};  // through the light and edge i, positive toward the triangle
+  bool edges_usable = true;
 
-  ProbeCrossing(const ShadowShaft& w, const TriangleVertices& s) {
-    const Vec3d v[3] = {to_d(s.a), to_d(s.b), to_d(s.c)};
-    v0 = v[0];
-    n = cross(v[1] - v[0], v[2] - v[0]);
-    light_side = dot(n, w.light - v0);
-    usable = light_side != 0;
+  ProbeCrossing(const ShadowShaft& w, const TriangleVertices& s)
+      : v{to_d(s.a), to_d(s.b), to_d(s.c)}, n(cross(v[1] - v[0], v[2] - v[0])), light_side(dot(n, w.light - v[0])) {}
+
+  bool plane_usable() const { return light_side != 0; }
+  // p strictly on the other side of the candidate's plane than the light.
+  bool beyond_plane(const Vec3d& p) const {
+    const double side = dot(n, p - v[0]);
+    return side != 0 && (side > 0) != (light_side > 0);
+  }
+  // The planes through the light and each edge; computed only for candidates that need them.
+  void find_edges(const ShadowShaft& w) {
     for (int i = 0; i < 3; ++i) {
-      edge_origin[i] = v[i];
       Vec3d m = cross(v[(i + 1) % 3] - v[i], w.light - v[i]);
       const double opposite = dot(m, v[(i + 2) % 3] - v[i]);
       if (opposite < 0) m = -m;
-      usable &= opposite != 0;
+      edges_usable = edges_usable && opposite != 0;
       edge_plane[i] = m;
     }
   }
-  // 1: the segment from p to the light crosses the triangle strictly inside (beyond its plane,
-  // inside its edges); -1: it misses the closed triangle; 0: within rounding of either.
+  // For p beyond the plane: 1 if the segment from p to the light crosses the triangle strictly
+  // inside its edges, -1 if outside the closed triangle, 0 within rounding of an edge.
   // Rounding here is ~2^-50 of the magnitudes; the predicates' margins are 2^-18, so only a
   // candidate within far less than their margin of the probe's segment could be misjudged.
-  int crosses(const Vec3d& p) const {
-    const double side = dot(n, p - v0);
-    if ((side > 0) == (light_side > 0) || side == 0) return -1;
+  int inside_edges(const Vec3d& p) const {
     int result = 1;
     for (int i = 0; i < 3; ++i) {
-      const double inside = dot(edge_plane[i], p - edge_origin[i]);
+      const double inside = dot(edge_plane[i], p - v[i]);
       if (inside < 0) return -1;
       if (inside == 0) result = 0;
     }
@@ -290,11 +292,14 @@ bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
   if (quickly_separated(w, s)) return true;
   // A candidate that a probe's segment (inside the shaft) crosses cannot be separated from it
   // by any axis below, margins or not: skip them. Most candidates that reach this point are such.
-  {
-    const ProbeCrossing probes(w, s);
-    if (probes.usable)
-      for (const Vec3d& p : w.probe)
-        if (probes.crosses(p) > 0) return false;
+  ProbeCrossing probes(w, s);
+  if (probes.plane_usable()) {
+    bool edges = false;
+    for (const Vec3d& p : w.probe) {
+      if (!probes.beyond_plane(p)) continue;
+      if (!edges) probes.find_edges(w), edges = true;
+      if (probes.edges_usable && probes.inside_edges(p) > 0) return false;
+    }
   }
   const Candidate c = candidate(w, s);
   const Vec3d e[3] = {c.v[1] - c.v[0], c.v[2] - c.v[1], c.v[0] - c.v[2]};
@@ -324,10 +329,14 @@ bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
 bool shaft_blocked_by(const ShadowShaft& w, const TriangleVertices& s) {
   // A blocker stops every ray strictly inside, those of the probes too: a cheap necessary test.
   {
-    const ProbeCrossing probes(w, s);
-    if (!probes.usable) return false;
+    ProbeCrossing probes(w, s);
+    if (!probes.plane_usable()) return false;
     for (const Vec3d& p : w.probe)
-      if (probes.crosses(p) < 0) return false;
+      if (!probes.beyond_plane(p)) return false;
+    probes.find_edges(w);
+    if (!probes.edges_usable) return false;
+    for (const Vec3d& p : w.probe)
+      if (probes.inside_edges(p) < 0) return false;
   }
   const Candidate c = candidate(w, s);
   const Vec3d raw = cross(c.v[1] - c.v[0], c.v[2] - c.v[0]);
