@@ -90,11 +90,24 @@ KdTree read_kdtree(const std::vector<std::uint8_t>& bytes, std::size_t& pos, con
   return KdTreeSerializer::read(bytes, pos, file);
 }
 
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  return h;
+}
+
 std::uint64_t triangles_fingerprint(std::span<const TriangleVertices> triangles) {
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto* p = reinterpret_cast<const std::uint8_t*>(triangles.data());
-  for (std::size_t i = 0; i < triangles.size() * sizeof(TriangleVertices); ++i) h = (h ^ p[i]) * 1099511628211ULL;
-  return h ^ triangles.size();
+  return fnv1a(triangles.data(), triangles.size() * sizeof(TriangleVertices)) ^ triangles.size();
+}
+
+std::uint64_t kdtree_fingerprint(const KdTree& tree) {
+  const auto& nodes = tree.nodes();
+  const auto& indices = tree.triangle_indices();
+  const std::uint64_t counts[2] = {nodes.size(), indices.size()};
+  std::uint64_t h = fnv1a(counts, sizeof counts);
+  h = fnv1a(nodes.data(), nodes.size() * sizeof(KdNode), h);
+  h = fnv1a(indices.data(), indices.size() * sizeof(std::uint32_t), h);
+  return h ^ triangles_fingerprint(tree.triangles());
 }
 
 }  // namespace lvbrt

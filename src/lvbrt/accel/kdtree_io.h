@@ -17,8 +17,18 @@ void write_kdtree(const KdTree& tree, std::vector<std::uint8_t>& out);
 /// naming `file` when the data is truncated or inconsistent.
 KdTree read_kdtree(const std::vector<std::uint8_t>& bytes, std::size_t& pos, const std::string& file);
 
+/// FNV-1a (64-bit) over `n` bytes, continuing from `h`: the one hash behind the binary
+/// formats' identities (the fingerprints below) and checksums (visibility/class_file.h).
+inline constexpr std::uint64_t kFnv1aStart = 1469598103934665603ULL;
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = kFnv1aStart);
+
 /// FNV-1a over the triangle corners: identifies the geometry a tree was built for.
 std::uint64_t triangles_fingerprint(std::span<const TriangleVertices> triangles);
+
+/// Identifies a built tree: FNV-1a over its nodes (split planes, children, leaf lists'
+/// offsets), its leaf lists and its triangles. The build is deterministic, so equal triangles
+/// and equal parameters give equal fingerprints; other parameters give another tree.
+std::uint64_t kdtree_fingerprint(const KdTree& tree);
 
 /// Little helpers shared by the binary formats built on top of this one.
 namespace binio {
