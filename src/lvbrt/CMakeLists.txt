@@ -38,7 +38,7 @@ lvbrt_add_module(lvb
 
 # visibility: per-triangle visibility classes over the kd-tree's triangles (beside lvb).
 lvbrt_add_module(visibility
-  SOURCES visibility/shadow_shaft.cpp visibility/triangle_classes.cpp
+  SOURCES visibility/shadow_shaft.cpp visibility/triangle_classes.cpp visibility/class_file.cpp
   DEPENDS accel)
 
 # render: rays, shading, images, LVB culling (uses lvb, visibility, accel and scene; never sim).
