@@ -1,6 +1,7 @@
 // `lvbrt classes SCENE`: the per-triangle visibility classes (issue 20) and what they decide
 // per light: the share of triangle area proven lit, proven shadowed and left to a ray, with
-// the preprocess time and the table's memory.
+// the preprocess time and the table's memory; --save writes the table for render
+// --classes-file (visibility/class_file.h).
 
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
+#include "lvbrt/visibility/class_file.h"
 #include "lvbrt/visibility/triangle_classes.h"
 #include "progress.h"
 
@@ -26,6 +28,7 @@ struct ClassesArgs {
   ClassOptions options;
   double max_memory_mb = 1024;
   bool json = false;
+  std::string save;
 };
 
 // Shares of the light's classified area (0 for a light no triangle faces).
@@ -44,16 +47,37 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
   args.options.max_bytes = bytes >= double(std::numeric_limits<std::size_t>::max()) ? std::numeric_limits<std::size_t>::max()
                                                                                      : static_cast<std::size_t>(bytes);
   const KdTreeConfig kd = kd_config(args.kd);  // an unknown preset fails before loading
+  if (args.json && args.save == "-") throw UsageError("--save -: standard output carries --json's report; name a file");
+  Outputs outputs;
+  OutputFile* save = args.save.empty() ? nullptr : &outputs.add("--save", args.save);
+  std::FILE* report = outputs.report();
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
-  const KdTree tree = KdTree::build(scene.triangle_vertices(), kd);
   std::vector<Vec3f> lights;
   for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
+  // The root entries are stored whatever the budget; a budget below them would be exceeded.
+  const double root_bytes = double(triangles.size()) * double(lights.size()) * sizeof(std::uint32_t);
+  if (double(args.options.max_bytes) < root_bytes) {
+    char given[32], need[64];
+    std::snprintf(given, sizeof given, "%g MiB", args.max_memory_mb);
+    std::snprintf(need, sizeof need, "%.0f bytes, %.4g MiB", root_bytes, root_bytes / (1024 * 1024));
+    throw UsageError(std::string("--max-memory: ") + given + " cannot hold the root classes (" +
+                     count_of(triangles.size(), "triangle") + " x " + count_of(lights.size(), "light") +
+                     " x 4 bytes = " + need + ")");
+  }
+  const KdTree tree = KdTree::build(triangles, kd);
   ClassResult r;
   {
     Progress progress("classes");
     r = compute_triangle_classes(tree, lights, args.options,
                                  [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+  }
+
+  if (save) {
+    save->write(encode_classes(make_class_file(scene.source, tree, lights, args.options, r.table)));
+    outputs.commit_all();
+    if (!quiet() && !save->is_stdout()) std::fprintf(stderr, "lvbrt: wrote the classes to %s\n", args.save.c_str());
   }
 
   if (args.json) {
@@ -64,6 +88,8 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
               {"kd_preset", args.kd.preset},
               {"max_depth", args.options.max_depth},
               {"min_edge", args.options.min_edge},
+              {"max_bytes", args.options.max_bytes},
+              {"saved", args.save.empty() ? nlohmann::json(nullptr) : nlohmann::json(args.save)},
               {"memory_bytes", r.table.memory_bytes()},
               {"budget_reached", r.budget_reached},
               {"seconds", r.seconds},
@@ -84,16 +110,16 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
     write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::printf("%s: %s, %s; depth limit %d\n", scene.source.c_str(), count_of(scene.triangles.size(), "triangle").c_str(),
+  std::fprintf(report, "%s: %s, %s; depth limit %d\n", scene.source.c_str(), count_of(scene.triangles.size(), "triangle").c_str(),
               count_of(lights.size(), "light").c_str(), args.options.max_depth);
-  std::printf("%5s %9s %9s %9s %10s %12s\n", "light", "lit", "shadowed", "test", "splits", "candidates");
+  std::fprintf(report, "%5s %9s %9s %9s %10s %12s\n", "light", "lit", "shadowed", "test", "splits", "candidates");
   for (std::size_t l = 0; l < lights.size(); ++l) {
     const LightClassStats& s = r.lights[l];
     const Shares share = shares_of(s);
-    std::printf("%5zu %8.2f%% %8.2f%% %8.2f%% %10llu %12llu\n", l, 100 * share.lit, 100 * share.shadowed, 100 * share.test,
+    std::fprintf(report, "%5zu %8.2f%% %8.2f%% %8.2f%% %10llu %12llu\n", l, 100 * share.lit, 100 * share.shadowed, 100 * share.test,
                 (unsigned long long)s.splits, (unsigned long long)s.candidates);
   }
-  std::printf("preprocess %.3f s; table %.1f MiB%s (shares are of triangle area, each light's lit side)\n", r.seconds,
+  std::fprintf(report, "preprocess %.3f s; table %.1f MiB%s (shares are of triangle area, each light's lit side)\n", r.seconds,
               double(r.table.memory_bytes()) / (1024 * 1024), r.budget_reached ? "; memory budget reached" : "");
 }
 
@@ -113,6 +139,7 @@ void register_classes(CLI::App& app) {
   cmd->add_option("--max-memory", args->max_memory_mb, "Table memory limit in MiB (subdivision stops there)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--save", args->save, "Write the classes to FILE (for render --classes-file; - for stdout)");
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
   cmd->callback([args, cmd] { run_classes(*cmd, *args); });
 }

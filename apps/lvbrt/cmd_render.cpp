@@ -24,6 +24,7 @@
 #include "lvbrt/render/image_file.h"
 #include "lvbrt/render/light_test_map.h"
 #include "lvbrt/render/renderer.h"
+#include "lvbrt/visibility/class_file.h"
 #include "lvbrt/visibility/triangle_classes.h"
 #include "progress.h"
 
@@ -50,6 +51,8 @@ struct RenderArgs {
   int lvb_debug_light = -1;
   std::string lvb_debug_image;
   int classes_depth = ClassOptions{}.max_depth;
+  bool classes_depth_given = false;
+  std::string classes_file;  ///< --classes-file: the table saved by 'lvbrt classes --save'
 };
 
 /// The options once checked against each other.
@@ -76,7 +79,7 @@ struct LvbRun {
 /// What the per-triangle visibility classes did in a render (--lvb classes).
 struct ClassRun {
   int depth = 0;
-  double preprocess_seconds = 0;
+  double preprocess_seconds = 0;  ///< 0 when the classes came from --classes-file
   std::size_t memory_bytes = 0;
   bool verified = false;
   std::vector<ClassLightCounts> counts;
@@ -188,7 +191,7 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
   plan.lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
   if (args.engine == "embree" && !plan.classes)
     refuse_if_given(cmd, kd_option_names(), "Embree builds its own BVH (--engine embree)");
-  if (!plan.classes) refuse_if_given(cmd, {"--classes-depth"}, "only with --lvb classes");
+  if (!plan.classes) refuse_if_given(cmd, {"--classes-depth", "--classes-file"}, "only with --lvb classes");
   if (plan.classes) {
     // The classes need a kd-tree for their candidates even when Embree traces the rays.
     refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb classes (no leaf bits)");
@@ -455,7 +458,16 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
   ClassOptions co;
   co.max_depth = args.classes_depth;
   ClassResult classes;
-  {
+  if (!args.classes_file.empty()) {
+    // Made for this tree and these lights or refused; the depth is the file's unless asked for.
+    ClassFile file = load_classes(args.classes_file, tree, lights);
+    if (args.classes_depth_given && file.options.max_depth != args.classes_depth)
+      throw InputError(FileLoc{args.classes_file, 0}, "made with depth " + std::to_string(file.options.max_depth) +
+                                                          ", not the --classes-depth " +
+                                                          std::to_string(args.classes_depth) + " asked for");
+    c.depth = file.options.max_depth;
+    classes.table = std::move(file.table);
+  } else {
     Progress progress("visibility classes");
     classes = compute_triangle_classes(tree, lights, co, [&progress](std::size_t done, std::size_t total) {
       progress.update(done, total);
@@ -631,6 +643,8 @@ void register_render(CLI::App& app) {
       ->check(CLI::IsMember({"off", "paper", "exact", "classes"}))->capture_default_str();
   lvb->add_option("--classes-depth", args->classes_depth, "--lvb classes: subdivision levels below each triangle")
       ->check(CLI::Range(0, 12))->capture_default_str();
+  lvb->add_option("--classes-file", args->classes_file,
+                  "--lvb classes: use the classes saved by 'lvbrt classes --save' (made for this scene, kd-tree and lights)");
   lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");
@@ -641,7 +655,10 @@ void register_render(CLI::App& app) {
                   "Also write a picture of light K's tests at primary hits: green culled, red culled wrongly (checked by a full ray), grey traced")
       ->check(CLI::NonNegativeNumber);
   lvb->add_option("--lvb-debug-image", args->lvb_debug_image, "PNG for --lvb-debug-light's picture (default OUT.lvb-lightK.png)");
-  cmd->callback([args, cmd] { run_render(*cmd, *args); });
+  cmd->callback([args, cmd] {
+    args->classes_depth_given = cmd->count("--classes-depth") > 0;
+    run_render(*cmd, *args);
+  });
 }
 
 }  // namespace lvbrt::cli
