@@ -9,7 +9,7 @@ bash "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ -DLVBRT_FUZZ=ON -DLVBRT_NATIVE=OFF \
   -DLVBRT_BUILD_TESTS=OFF -DLVBRT_BUILD_BENCH=OFF >/dev/null
-cmake --build "$build_dir" --parallel "$(nproc)" --target fuzz_aff fuzz_ply fuzz_obj fuzz_trace fuzz_sim_config
+cmake --build "$build_dir" --parallel "$(nproc)" --target fuzz_aff fuzz_ply fuzz_obj fuzz_trace fuzz_sim_config fuzz_classes
 
 # fuzz TARGET SEED_FILE...: runs fuzz_TARGET from a corpus of the seed files, with fuzz/TARGET.dict.
 fuzz() {
@@ -30,8 +30,10 @@ mapfile -t ply < <(find "$data" -type f \( -name '*.ply' -o -name '*.ply.txt' \)
 mapfile -t obj < <(find "$data" -type f \( -name '*.obj' -o -name '*.obj.txt' \))
 mapfile -t trace < <(find "$data/sim" -type f -name '*_trace.*')
 mapfile -t config < <(find "$root/configs" "$data/sim" "$root/tests/sim/identity" -type f -name '*.toml')
+mapfile -t classes < <(find "$data/classes" -type f -name '*.classes')
 fuzz aff "${aff[@]}"
 fuzz ply "${ply[@]}"
 fuzz obj "${obj[@]}"
 fuzz trace "${trace[@]}"
 fuzz sim_config "${config[@]}"
+fuzz classes "${classes[@]}"
