@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "lvbrt/base/error.h"
@@ -23,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const lvbrt::ClassTable& t = f.table;
     for (std::size_t l = 0; l < t.light_count(); ++l)
       for (std::size_t i = 0; i < t.triangle_count(); ++i)
-        for (const auto [u, v] : {std::pair{0.1f, 0.1f}, {0.8f, 0.1f}, {0.1f, 0.8f}, {0.34f, 0.33f}, {0.5f, 0.5f}})
+        for (const auto& [u, v] : {std::pair{0.1f, 0.1f}, {0.8f, 0.1f}, {0.1f, 0.8f}, {0.34f, 0.33f}, {0.5f, 0.5f}})
           (void)t.lookup(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(l), u, v);
   } catch (const lvbrt::InputError&) {
     // Rejected input is the expected outcome for most bytes.
