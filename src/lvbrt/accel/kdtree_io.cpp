@@ -19,6 +19,19 @@ void get_bytes(const std::vector<std::uint8_t>& in, std::size_t& pos, void* data
   pos += n;
 }
 
+void put_string(std::vector<std::uint8_t>& out, const std::string& s) {
+  put<std::uint64_t>(out, s.size());
+  put_bytes(out, s.data(), s.size());
+}
+
+std::string get_string(const std::vector<std::uint8_t>& in, std::size_t& pos, const std::string& file) {
+  const auto n = get<std::uint64_t>(in, pos, file);
+  if (n > in.size() - pos) throw InputError(FileLoc{file, 0}, "truncated file");
+  std::string s(reinterpret_cast<const char*>(in.data() + pos), n);
+  pos += n;
+  return s;
+}
+
 }  // namespace binio
 
 class KdTreeSerializer {

@@ -37,12 +37,15 @@ template <class T>
 void put(std::vector<std::uint8_t>& out, const T& v) {
   put_bytes(out, &v, sizeof v);
 }
+/// A string as its length (u64) and bytes.
+void put_string(std::vector<std::uint8_t>& out, const std::string& s);
 template <class T>
 void put_vector(std::vector<std::uint8_t>& out, const std::vector<T>& v) {
   put<std::uint64_t>(out, v.size());
   put_bytes(out, v.data(), v.size() * sizeof(T));
 }
 void get_bytes(const std::vector<std::uint8_t>& in, std::size_t& pos, void* data, std::size_t n, const std::string& file);
+std::string get_string(const std::vector<std::uint8_t>& in, std::size_t& pos, const std::string& file);
 template <class T>
 T get(const std::vector<std::uint8_t>& in, std::size_t& pos, const std::string& file) {
   T v;

@@ -22,8 +22,7 @@ std::vector<std::uint8_t> encode_lvb(const LvbFile& f) {
   std::vector<std::uint8_t> out;
   put_bytes(out, kMagic, sizeof kMagic);
   put(out, kVersion);
-  put<std::uint64_t>(out, f.scene.size());
-  put_bytes(out, f.scene.data(), f.scene.size());
+  put_string(out, f.scene);
   put(out, f.fingerprint);
   put_vector(out, f.lights);
   put(out, static_cast<std::uint32_t>(f.bounds));
@@ -56,10 +55,7 @@ LvbFile load_lvb(const std::filesystem::path& path, std::span<const TriangleVert
   if (std::memcmp(magic, kMagic, sizeof magic) != 0) fail("not an lvbrt LVB file");
   if (get<std::uint32_t>(in, pos, name) != kVersion) fail("unsupported LVB file version");
   LvbFile f;
-  const auto scene_len = get<std::uint64_t>(in, pos, name);
-  if (scene_len > in.size() - pos) fail("truncated file");
-  f.scene.assign(reinterpret_cast<const char*>(in.data() + pos), scene_len);
-  pos += scene_len;
+  f.scene = get_string(in, pos, name);
   f.fingerprint = get<std::uint64_t>(in, pos, name);
   f.lights = get_vector<Vec3d>(in, pos, name);
   const auto bounds = get<std::uint32_t>(in, pos, name);

@@ -81,8 +81,7 @@ std::vector<std::uint8_t> encode_classes(const ClassFile& f) {
   std::vector<std::uint8_t> out;
   put_bytes(out, kMagic, sizeof kMagic);
   put(out, kVersion);
-  put<std::uint64_t>(out, f.scene.size());
-  put_bytes(out, f.scene.data(), f.scene.size());
+  put_string(out, f.scene);
   put(out, f.geometry);
   put(out, f.tree);
   put<std::uint64_t>(out, f.lights.size());
@@ -118,10 +117,7 @@ ClassFile decode_classes(const std::vector<std::uint8_t>& in, const std::string&
                      std::to_string(kVersion) + ")");
   // Every read below is size-checked ("truncated file"); the checksum then catches changed bytes.
   ClassFile f;
-  const auto scene_len = get<std::uint64_t>(in, pos, name);
-  if (scene_len > in.size() - pos) refuse(name, "truncated file");
-  f.scene.assign(reinterpret_cast<const char*>(in.data() + pos), scene_len);
-  pos += scene_len;
+  f.scene = get_string(in, pos, name);
   f.geometry = get<std::uint64_t>(in, pos, name);
   f.tree = get<std::uint64_t>(in, pos, name);
   const auto light_count = get<std::uint64_t>(in, pos, name);
