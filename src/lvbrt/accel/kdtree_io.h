@@ -17,8 +17,18 @@ void write_kdtree(const KdTree& tree, std::vector<std::uint8_t>& out);
 /// naming `file` when the data is truncated or inconsistent.
 KdTree read_kdtree(const std::vector<std::uint8_t>& bytes, std::size_t& pos, const std::string& file);
 
+/// FNV-1a (64-bit) over `n` bytes, continuing from `h`: the one hash behind the binary
+/// formats' identities (the fingerprints below) and checksums (visibility/class_file.h).
+inline constexpr std::uint64_t kFnv1aStart = 1469598103934665603ULL;
+std::uint64_t fnv1a(const void* data, std::size_t n, std::uint64_t h = kFnv1aStart);
+
 /// FNV-1a over the triangle corners: identifies the geometry a tree was built for.
 std::uint64_t triangles_fingerprint(std::span<const TriangleVertices> triangles);
+
+/// Identifies a built tree: FNV-1a over its nodes (split planes, children, leaf lists'
+/// offsets), its leaf lists and its triangles. The build is deterministic, so equal triangles
+/// and equal parameters give equal fingerprints; other parameters give another tree.
+std::uint64_t kdtree_fingerprint(const KdTree& tree);
 
 /// Little helpers shared by the binary formats built on top of this one.
 namespace binio {
@@ -27,12 +37,15 @@ template <class T>
 void put(std::vector<std::uint8_t>& out, const T& v) {
   put_bytes(out, &v, sizeof v);
 }
+/// A string as its length (u64) and bytes.
+void put_string(std::vector<std::uint8_t>& out, const std::string& s);
 template <class T>
 void put_vector(std::vector<std::uint8_t>& out, const std::vector<T>& v) {
   put<std::uint64_t>(out, v.size());
   put_bytes(out, v.data(), v.size() * sizeof(T));
 }
 void get_bytes(const std::vector<std::uint8_t>& in, std::size_t& pos, void* data, std::size_t n, const std::string& file);
+std::string get_string(const std::vector<std::uint8_t>& in, std::size_t& pos, const std::string& file);
 template <class T>
 T get(const std::vector<std::uint8_t>& in, std::size_t& pos, const std::string& file) {
   T v;
