@@ -28,23 +28,35 @@ ClassTable::ClassTable(std::size_t triangles, std::size_t lights, std::vector<st
 
 ShadowClass ClassTable::lookup(std::uint32_t triangle, std::uint32_t light, float uf, float vf) const {
   std::uint32_t e = roots_[std::size_t(light) * triangles_ + triangle];
-  // The descent's coordinate updates are exact in double (scaling by 2 and Sterbenz
-  // subtractions), so the chosen part's closed region holds (u, v) up to 2^-53.
   double u = uf, v = vf;
   while (is_split(e)) {
-    int k;
-    if (u >= 0.5) {
-      k = 1, u = 2 * u - 1, v = 2 * v;
-    } else if (v >= 0.5) {
-      k = 2, u = 2 * u, v = 2 * v - 1;
-    } else if (u + v <= 0.5) {
-      k = 0, u = 2 * u, v = 2 * v;
-    } else {
-      k = 3, u = 1 - 2 * u, v = 1 - 2 * v;
-    }
+    const int k = descend_to_child(u, v);
     e = nodes_[4 * std::size_t(block_of(e)) + k];
   }
   return class_of(e);
+}
+
+namespace {
+
+template <class Point>
+std::array<Point, 3> child_of(const std::array<Point, 3>& p, int k, Point (*mid)(const Point&, const Point&)) {
+  const Point m01 = mid(p[0], p[1]), m12 = mid(p[1], p[2]), m02 = mid(p[0], p[2]);
+  switch (k) {
+    case 0: return {p[0], m01, m02};
+    case 1: return {m01, p[1], m12};
+    case 2: return {m02, m12, p[2]};
+    default: return {m12, m02, m01};
+  }
+}
+
+std::array<double, 2> mid_uv(const std::array<double, 2>& a, const std::array<double, 2>& b) {
+  return {(a[0] + b[0]) * 0.5, (a[1] + b[1]) * 0.5};
+}
+
+}  // namespace
+
+std::array<std::array<double, 2>, 3> child_corners(const std::array<std::array<double, 2>, 3>& p, int k) {
+  return child_of(p, k, &mid_uv);
 }
 
 namespace {
@@ -55,8 +67,7 @@ Vec3d mid(const Vec3d& a, const Vec3d& b) { return (a + b) * 0.5; }
 
 // The four parts in the order lookup() numbers them: corner a, corner b, corner c, middle.
 std::array<Corners, 4> split_part(const Corners& p) {
-  const Vec3d m01 = mid(p[0], p[1]), m12 = mid(p[1], p[2]), m02 = mid(p[0], p[2]);
-  return {{{p[0], m01, m02}, {m01, p[1], m12}, {m02, m12, p[2]}, {m12, m02, m01}}};
+  return {child_of(p, 0, &mid), child_of(p, 1, &mid), child_of(p, 2, &mid), child_of(p, 3, &mid)};
 }
 
 double area(const Corners& p) { return 0.5 * length(cross(p[1] - p[0], p[2] - p[0])); }

@@ -7,6 +7,7 @@
 // cover the renderer's rounding (shadow_shaft.h), so culling with the classes gives the same
 // answers, and the same image, as tracing every shadow ray.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -26,6 +27,31 @@ struct ClassOptions {
   std::size_t max_bytes = std::size_t{1} << 30;  ///< subdivision stops where the table would grow past this
   friend bool operator==(const ClassOptions&, const ClassOptions&) = default;
 };
+
+/// One step of the descent from a part to the child holding barycentrics (u, v) (weights of
+/// the part's corners b and c): returns the child (0-2: the corner a, b, c part, 3: the
+/// middle) and rewrites (u, v) into its coordinates. Exact in double (scalings by 2 and
+/// Sterbenz subtractions), so the chosen part's closed region holds the point.
+inline int descend_to_child(double& u, double& v) {
+  if (u >= 0.5) {
+    u = 2 * u - 1, v = 2 * v;
+    return 1;
+  }
+  if (v >= 0.5) {
+    u = 2 * u, v = 2 * v - 1;
+    return 2;
+  }
+  if (u + v <= 0.5) {
+    u = 2 * u, v = 2 * v;
+    return 0;
+  }
+  u = 1 - 2 * u, v = 1 - 2 * v;
+  return 3;
+}
+
+/// The corners (in the triangle's barycentric (u, v)) of child k of the part with corners p,
+/// in descend_to_child's numbering.
+std::array<std::array<double, 2>, 3> child_corners(const std::array<std::array<double, 2>, 3>& p, int k);
 
 /// The classes of every (triangle, light) pair: one 32-bit entry per pair, light-major; an
 /// entry is a class or the index of a block of four child entries (corner a, b, c, middle).
