@@ -1,5 +1,6 @@
-// `lvbrt classes`: the per-light class shares in JSON, bad options refused, and the CLI's
-// conventions (issue 23): progress lines with the time left, -q, plurals.
+// `lvbrt classes`: the per-light class shares in JSON, the view's decided share and ceiling,
+// bad options refused, and the CLI's conventions (issue 23): progress lines with the time
+// left, -q, plurals.
 
 #include <gtest/gtest.h>
 
@@ -30,6 +31,34 @@ TEST(ClassesCli, JsonSharesPerLight) {
   }
   EXPECT_GT(lit, 0) << "the cornell box has lit parts";
   EXPECT_GT(j["memory_bytes"].get<double>(), 0);
+}
+
+TEST(ClassesCli, CeilingOnTheViewsPrimaryTests) {
+  LVBRT_REQUIRE_CLI();
+  const auto r = run_lvbrt("classes builtin:cornell --depth 2 --width 96 --height 96 --ceiling --ceiling-grid 4 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["view"]["width"], 96);
+  EXPECT_EQ(j["view"]["ceiling_grid"], 4);
+  std::uint64_t tests = 0;
+  for (const auto& l : j["per_light"]) {
+    const auto& v = l["view"];
+    tests += v["tests"].get<std::uint64_t>();
+    EXPECT_LE(v["decided_lit"].get<std::uint64_t>(), v["ceiling_lit"].get<std::uint64_t>());
+    EXPECT_LE(v["decided_shadowed"].get<std::uint64_t>(), v["ceiling_shadowed"].get<std::uint64_t>());
+    EXPECT_LE(v["ceiling_share"].get<double>(), 1.0);
+    EXPECT_GT(v["decided_share"].get<double>(), 0.0);
+    EXPECT_LE(v["ceiling_rays"].get<std::uint64_t>(), 15 * v["ceiling_parts"].get<std::uint64_t>()) << "15 rays a part";
+  }
+  EXPECT_EQ(j["view"]["tests"].get<std::uint64_t>(), tests);
+  EXPECT_GT(tests, 96u * 96 / 2) << "most pixels see a lit side of the box";
+  const auto text = run_lvbrt("classes builtin:cornell --depth 1 --width 32 --height 32 --ceiling");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("ceiling"), std::string::npos) << text.out;
+  const auto alone = run_lvbrt("classes builtin:cornell --ceiling-grid 3");
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("--ceiling-grid: only with --ceiling"), std::string::npos) << alone.err;
+  EXPECT_EQ(run_lvbrt("classes builtin:cornell --ceiling --ceiling-grid 0").status, 2);
 }
 
 TEST(ClassesCli, RejectsBadOptions) {
