@@ -195,7 +195,8 @@ TEST(SimCli, ProgressLinesWithTheTimeLeftAndNoneWhenQuiet) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(std::regex_search(r.err, std::regex(R"(^sim: \d+% \(\d+ of \d+\))"))) << r.err;
   EXPECT_NE(r.err.find(" left\n"), std::string::npos) << "an estimate of the time left: " << r.err;
-  const CliRun quiet = run_shell(frame + " -q");
+  // Quiet prints nothing at any size; a small frame says so at a fraction of the cost (ASan).
+  const CliRun quiet = run_shell("LVBRT_PROGRESS_INTERVAL=0 \"$LVBRT\" sim builtin:cornell --width 64 --height 64 -q");
   ASSERT_EQ(quiet.status, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
 }

@@ -10,6 +10,7 @@
 #include <deque>
 #include <limits>
 #include <random>
+#include <string_view>
 #include <vector>
 
 #include "lvbrt/io/scene_loader.h"
@@ -26,12 +27,24 @@
 namespace lvbrt::sim {
 namespace {
 
+// Frames are smaller in the unoptimized sanitizer build, where these tests cost minutes each;
+// the Release run checks the larger frames and the kitchen.
 #ifdef NDEBUG
 constexpr int kRandomScenes = 50;
 constexpr std::uint32_t kSharedWidth = 64, kSharedHeight = 36;
+constexpr std::uint32_t kBuiltinWidth = 48, kBuiltinHeight = 27;
+constexpr std::uint32_t kSecondaryWidth = 32, kSecondaryHeight = 18;
+constexpr std::uint32_t kCullingWidth = 40, kCullingHeight = 24;
+constexpr int kSmallConfigurations = 12;
+constexpr bool kSharedKitchen = true;
 #else
 constexpr int kRandomScenes = 12;
 constexpr std::uint32_t kSharedWidth = 24, kSharedHeight = 14;
+constexpr std::uint32_t kBuiltinWidth = 24, kBuiltinHeight = 14;
+constexpr std::uint32_t kSecondaryWidth = 16, kSecondaryHeight = 9;
+constexpr std::uint32_t kCullingWidth = 20, kCullingHeight = 12;
+constexpr int kSmallConfigurations = 6;
+constexpr bool kSharedKitchen = false;
 #endif
 
 struct Prepared {
@@ -311,15 +324,16 @@ TEST(TniFrame, BuiltinScenesVerifyInEveryLvbMode) {
   for (const char* spec : {"builtin:city", "builtin:cornell"}) {
     const Prepared p = prepare(spec);
     for (LvbMode mode : {LvbMode::kOff, LvbMode::kPaper, LvbMode::kExact}) {
-      const FrameResult r = run(p, frame_config(48, 27), mode);
+      const FrameResult r = run(p, frame_config(kBuiltinWidth, kBuiltinHeight), mode);
       expect_verified(r, std::string(spec) + " " + to_string(mode));
-      EXPECT_EQ(r.primary_rays, 48u * 27u);
+      EXPECT_EQ(r.primary_rays, kBuiltinWidth * kBuiltinHeight);
     }
   }
 }
 
 TEST(TniFrame, SharedScenesVerifyInEveryLvbMode) {
   for (const char* rel : {"bart/kitchen/kitchen_paper.aff", "bart/robots/robots_paper.aff", "stanford-bunny/bunny.aff"}) {
+    if (!kSharedKitchen && std::string_view(rel).starts_with("bart/kitchen")) continue;
     LVBRT_REQUIRE_SCENE(path, rel);
     const Prepared p = prepare(path.string());
     for (LvbMode mode : {LvbMode::kOff, LvbMode::kPaper, LvbMode::kExact}) {
@@ -358,12 +372,12 @@ TEST(TniFrame, RandomScenesVerifyInEveryLvbModeAndStackKind) {
 TEST(TniFrame, SecondaryGenerationsAreTheRenderersRays) {
   for (const char* spec : {"builtin:city", "builtin:cornell"}) {
     Prepared p = prepare(spec);
-    p.scene.camera.width = 32, p.scene.camera.height = 18;
+    p.scene.camera.width = kSecondaryWidth, p.scene.camera.height = kSecondaryHeight;
     RenderOptions ro;
     ro.max_depth = 3;
     const RenderResult render = lvbrt::render(p.scene, p.tree, ro);
     for (Schedule schedule : {Schedule::kTwoPass, Schedule::kInterleaved}) {
-      TniConfig cfg = frame_config(32, 18);
+      TniConfig cfg = frame_config(kSecondaryWidth, kSecondaryHeight);
       cfg.frame.max_depth = 3;
       cfg.frame.schedule = schedule;
       cfg.frame.skip_backfacing_lights = true;  // the renderer's shadow rays, too
@@ -388,7 +402,7 @@ TEST(TniFrame, SecondaryGenerationsAreTheRenderersRays) {
 TEST(TniFrame, SmallestQueuesAndBuffersNeitherLoseRaysNorDeadlock) {
   std::mt19937_64 rng(7);
   const Prepared p = prepare("builtin:city");
-  for (int i = 0; i < 12; ++i) {
+  for (int i = 0; i < kSmallConfigurations; ++i) {
     TniConfig cfg = frame_config(16, 9);
     cfg.trv.ray_slots = 1 + static_cast<std::uint32_t>(rng() % 3);
     for (UnitTypeMemory& u : cfg.memory.units) {
@@ -464,9 +478,9 @@ TEST(TniFrame, CullingCountsEqualTheRenderersAndLvbNeverTracesMore) {
   std::uint64_t culled_behind = 0;  // culled tests of lights behind the surface (a ray each in exact mode)
   for (const std::string& spec : specs) {
     Prepared p = spec.starts_with("random") ? prepare(testing::random_scene(rng)) : prepare(spec);
-    TniConfig cfg = frame_config(40, 24);
+    TniConfig cfg = frame_config(kCullingWidth, kCullingHeight);
     cfg.frame.skip_backfacing_lights = true;  // the renderer traces no ray for a light behind the surface
-    p.scene.camera.width = 40, p.scene.camera.height = 24;
+    p.scene.camera.width = kCullingWidth, p.scene.camera.height = kCullingHeight;
     const FrameResult off = run(p, cfg, LvbMode::kOff, false);
     std::uint64_t culled_all = 0;
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {
