@@ -382,7 +382,7 @@ void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, con
     const LightTestTotals& d = run.debug_totals;
     std::fprintf(out,
                  "Light %d at primary hits: %llu of %llu tests culled (%llu wrong), in %llu pixels; wrote %s "
-                 "(green: culled correctly, red: culled wrongly, grey: traced).\n",
+                 "(green: decided lit, blue: decided shadowed, red: decided wrongly, amber: traced).\n",
                  args.lvb_debug_light, (unsigned long long)d.culled, (unsigned long long)d.tests,
                  (unsigned long long)d.wrong, (unsigned long long)d.pixels_culled, run.debug_image.string().c_str());
   }
@@ -652,7 +652,7 @@ void register_render(CLI::App& app) {
                 "Also trace every culled shadow ray in full (a second pass) and count wrong culls per light");
   lvb->add_flag("--lvb-baseline", args->lvb_baseline, "Also render with --lvb off: shadow time without LVB, image identity");
   lvb->add_option("--lvb-debug-light", args->lvb_debug_light,
-                  "Also write a picture of light K's tests at primary hits: green culled, red culled wrongly (checked by a full ray), grey traced")
+                  "Also write a picture of light K's tests at primary hits: green decided lit, blue decided shadowed, red decided wrongly (checked by a full ray), amber traced")
       ->check(CLI::NonNegativeNumber);
   lvb->add_option("--lvb-debug-image", args->lvb_debug_image, "PNG for --lvb-debug-light's picture (default OUT.lvb-lightK.png)");
   cmd->callback([args, cmd] {

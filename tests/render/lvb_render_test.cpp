@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <algorithm>
 #include <mutex>
 #include <random>
@@ -248,20 +250,22 @@ TEST(LvbRender, LightTestMapMatchesTheCounters) {
 }
 
 TEST(LvbRender, LightTestMapImageTints) {
-  Image8 rendered{3, 1, {100, 100, 100, 100, 100, 100, 100, 100, 100}};
-  LightTestTally traced, right, wrong;
+  Image8 rendered{5, 1, std::vector<std::uint8_t>(15, 100)};
+  LightTestTally away, traced, lit, shadowed, wrong;
+  away.facing_away = 1;
   traced.traced_lit = 1;
-  right.culled_lit = 1;
+  lit.culled_lit = 1;
+  shadowed.culled_blocked = 1;
   wrong.culled_wrong = 1;
-  const std::vector<LightTestTally> map{traced, right, wrong};
+  const std::vector<LightTestTally> map{away, traced, lit, shadowed, wrong};
   const Image8 out = light_test_map_image(rendered, map);
-  EXPECT_EQ(out.rgb[0], 60);  // grey, dimmed: 0.6 x 100
-  EXPECT_EQ(out.rgb[1], 60);
-  EXPECT_EQ(out.rgb[2], 60);
-  EXPECT_GT(out.rgb[4], 150);  // green
-  EXPECT_LT(out.rgb[3], 30);
-  EXPECT_GT(out.rgb[6], 150);  // red
-  EXPECT_LT(out.rgb[7], 30);
+  // Grey, dimmed (0.6 x 100), then 0.3 of it under a 0.7 tint: amber, green, blue, red.
+  const auto pixel = [&](int i) { return std::array<int, 3>{out.rgb[3 * i], out.rgb[3 * i + 1], out.rgb[3 * i + 2]}; };
+  EXPECT_EQ(pixel(0), (std::array<int, 3>{60, 60, 60}));
+  EXPECT_EQ(pixel(1), (std::array<int, 3>{197, 130, 18}));
+  EXPECT_EQ(pixel(2), (std::array<int, 3>{18, 197, 18}));
+  EXPECT_EQ(pixel(3), (std::array<int, 3>{46, 81, 197}));
+  EXPECT_EQ(pixel(4), (std::array<int, 3>{197, 18, 18}));
   EXPECT_THROW(light_test_map_image(rendered, std::span(map).first(2)), std::invalid_argument);
 }
 

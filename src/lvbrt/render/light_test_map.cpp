@@ -37,10 +37,17 @@ Image8 light_test_map_image(const Image8& rendered, std::span<const LightTestTal
     const float grey = 0.6f * (0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]);
     const LightTestTally& p = map[i];
     const float tests = float(p.facing_away + p.traced() + p.culled());
-    const float right = tests > 0 ? float(p.culled_lit + p.culled_blocked) / tests : 0.0f;
-    const float wrong = tests > 0 ? float(p.culled_wrong) / tests : 0.0f;
-    const float keep = 1.0f - 0.7f * (right + wrong);
-    const float rgb[3] = {grey * keep + 255 * 0.7f * wrong, grey * keep + 255 * 0.7f * right, grey * keep};
+    // Shares of the pixel's tests by outcome, each with its tint: decided lit green, decided
+    // shadowed blue, decided wrongly red, traced amber; tests facing away leave the grey.
+    const float share[4] = {float(p.culled_lit), float(p.culled_blocked), float(p.culled_wrong), float(p.traced())};
+    constexpr float tint[4][3] = {{0, 255, 0}, {40, 90, 255}, {255, 0, 0}, {255, 160, 0}};
+    float tinted = 0, rgb[3] = {0, 0, 0};
+    for (int o = 0; o < 4; ++o) {
+      const float w = tests > 0 ? 0.7f * share[o] / tests : 0.0f;
+      tinted += w;
+      for (int k = 0; k < 3; ++k) rgb[k] += w * tint[o][k];
+    }
+    for (float& x : rgb) x += grey * (1.0f - tinted);
     for (int k = 0; k < 3; ++k) out.rgb[3 * i + k] = static_cast<std::uint8_t>(std::lround(std::clamp(rgb[k], 0.0f, 255.0f)));
   }
   return out;

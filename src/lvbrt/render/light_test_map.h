@@ -32,9 +32,9 @@ struct LightTestTotals {
 };
 LightTestTotals light_test_totals(std::span<const LightTestTally> map);
 
-/// The rendered image in grey with culled tests tinted: green where the cull was right
-/// (strength = share of the pixel's samples culled), red where it was wrong; pixels whose
-/// tests were all traced (or that had none) stay grey. `map` has one tally per pixel.
+/// The rendered image in grey, tinted by the pixel's shares of tests by outcome: decided lit
+/// (culled, truly unoccluded) green, decided shadowed blue, decided wrongly red, traced amber;
+/// pixels without tests (or only facing away) stay grey. `map` has one tally per pixel.
 Image8 light_test_map_image(const Image8& rendered, std::span<const LightTestTally> map);
 
 }  // namespace lvbrt
