@@ -144,6 +144,10 @@ Aabbd ShadowShaft::bounds() const {
   return out;
 }
 
+namespace {
+std::optional<ShadowShaft> finish_shaft(ShadowShaft w, const std::array<Vec3d, 3>& corners);
+}  // namespace
+
 std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
                                              const Vec3f& light) {
   const Vec3d a = to_d(tri.a), b = to_d(tri.b), c = to_d(tri.c), l = to_d(light);
@@ -159,10 +163,10 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   if (theta > 1e-3) return std::nullopt;
 
   ShadowShaft w;
+  w.theta = theta;
   w.normal = n_raw / n_len;
   if (dot(w.normal, l - a) < 0) w.normal = -w.normal;
   w.light = l;
-  w.corner = corners;
   const double scale = std::max({abs_max(a), abs_max(b), abs_max(c)});
   // epsilon = kRayEpsilon x max(|hit point|, |corners|); the hit point exceeds the corners'
   // magnitude by rounding only. Along the rounded normal its normal part shrinks by <= theta.
@@ -174,6 +178,20 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   // The first point o + tmin dir also carries the rounded direction's error.
   w.rho_origin = (0x1p-19 + 0x1p-23) * scale + w.eps_hi * (theta + 0x1p-20);
   w.origin_scale = scale * (1 + 0x1p-10);
+  return finish_shaft(w, corners);
+}
+
+std::optional<ShadowShaft> sub_shaft(const ShadowShaft& parent, const std::array<Vec3d, 3>& corners) {
+  return finish_shaft(parent, corners);
+}
+
+namespace {
+
+// The part's own quantities, on the triangle's (w's light, normal, offsets and margins).
+std::optional<ShadowShaft> finish_shaft(ShadowShaft w, const std::array<Vec3d, 3>& corners) {
+  const Vec3d& l = w.light;
+  const double theta = w.theta;
+  w.corner = corners;
   double reach = 0;
   for (const Vec3d& q : corners) reach = std::max(reach, length(l - q));
   w.light_reach = reach + w.eps_hi + 2 * w.rho_origin;
@@ -216,6 +234,8 @@ std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const 
   }
   return w;
 }
+
+}  // namespace
 
 namespace {
 

@@ -26,6 +26,7 @@ struct ShadowShaft {
   double rho_light = 0;
   std::array<Vec3d, 3> corner;  ///< the (sub-)triangle, exactly on the parent's plane
   Vec3d normal;                 ///< unit, on the light's side
+  double theta = 0;             ///< bound on the angle between the renderer's float normal and `normal`
   double eps_lo = 0, eps_hi = 0;
   double rho_origin = 0;
   double origin_scale = 0;  ///< largest coordinate magnitude of an origin (for rounding margins)
@@ -58,6 +59,10 @@ struct ShadowShaft {
 /// thin that its rounded normal (the offset's direction) is unreliable.
 std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
                                              const Vec3f& light);
+
+/// The shaft of a part of `parent`'s part (corners on the same triangle, as its children
+/// are): make_shadow_shaft's result without recomputing what depends on the triangle only.
+std::optional<ShadowShaft> sub_shaft(const ShadowShaft& parent, const std::array<Vec3d, 3>& corners);
 
 /// True only if no shadow ray of the shaft can hit `s` (the float watertight test included).
 bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s);

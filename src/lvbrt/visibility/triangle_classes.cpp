@@ -195,7 +195,7 @@ class Classifier {
     const std::array<Corners, 4> parts = split_part(part);
     std::array<std::uint32_t, 4> entries{};
     for (int k = 0; k < 4; ++k) {
-      const std::optional<ShadowShaft> sub = make_shadow_shaft(t, parts[k], light);
+      const std::optional<ShadowShaft> sub = sub_shaft(w, parts[k]);
       if (!sub) {
         entries[k] = leaf(ShadowClass::kTest, area(parts[k]), st);
         continue;
