@@ -22,7 +22,7 @@ enum class ShadowClass : std::uint8_t { kLit = 0, kShadowed = 1, kTest = 2 };
 const char* to_string(ShadowClass c);
 
 struct ClassOptions {
-  int max_depth = 3;                     ///< subdivision levels below the triangle (0: whole triangles only)
+  int max_depth = 5;                     ///< subdivision levels below the triangle (0: whole triangles only; 5 from the depth curve, docs/lvb.md)
   double min_edge = 0;                   ///< parts whose longest edge is shorter are not split (world units)
   std::size_t max_bytes = std::size_t{1} << 30;  ///< subdivision stops where the table would grow past this
   friend bool operator==(const ClassOptions&, const ClassOptions&) = default;
