@@ -1,6 +1,6 @@
 // `lvbrt bench lvb SCENE`: the shadow pass with LVB culling off, paper and exact, and with the
-// per-triangle visibility classes on both engines, against Embree's rtcOccluded1, on the
-// shadow tests a render makes, in one run (issues 5 and 20). Each pass
+// per-triangle visibility classes and the shadow cache (alone and combined) on both engines,
+// against Embree's rtcOccluded1, on the shadow tests a render makes, in one run (issues 5 and 20). Each pass
 // works as the renderer's shadow phase does: per chunk of consecutive tests (about a tile's),
 // decide, gather the rays to trace, trace them with one batch call of the engine.
 
@@ -13,6 +13,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -28,6 +29,7 @@
 #include "lvbrt/render/class_shadow_policy.h"
 #include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/ray_engine.h"
+#include "lvbrt/render/shadow_cache.h"
 #include "lvbrt/render/shadow_workload.h"
 #include "lvbrt/visibility/triangle_classes.h"
 #include "progress.h"
@@ -43,57 +45,70 @@ struct BenchLvbArgs {
   int threads = 0;
   int repeats = 3;
   int classes_depth = ClassOptions{}.max_depth;
+  int cache_grid = ShadowCacheOptions{}.grid;
   bool no_classes = false;
   bool json = false;
 };
 
 /// One timed way of answering the shadow tests.
 struct PassTime {
+  PassTime(std::string n, std::size_t r, double s) : name(std::move(n)), rays(r), seconds(s) {}
   std::string name;
   std::size_t rays = 0;  ///< full shadow rays traced
   double seconds = 0;    ///< best of the repeats
+  std::optional<std::uint64_t> cache_hits;  ///< shadow cache passes: tests answered by a cached occluder
+  std::size_t differences = 0;  ///< shadow cache passes: answers other than the kd-tree's full rays
 };
 
 // About the shadow tests of one 16x16 tile with a few lights.
 constexpr std::size_t kChunk = 1024;
 
-/// Per-thread buffers of a chunk: the rays handed to the engine and its answers.
+/// Per-thread buffers of a chunk: the rays handed to the engine, their lights and the answers.
 struct ChunkScratch {
   std::vector<Ray> rays;
+  std::vector<std::uint32_t> lights;
   std::vector<std::uint8_t> blocked;
   std::vector<std::uint32_t> slots;  // test index (in the chunk) of each gathered ray
 };
 
-// Best wall time over `repeats` of answering tests [0, n) chunk by chunk, in parallel.
-// `decide(i, ray)` answers test i as a shadow policy does (kTrace: trace `ray`); the rays to
-// trace go to `engine` in one batch call per chunk.
-template <class Engine, class Decide>
+// Best wall time over `repeats` of answering tests [0, n) chunk by chunk (fixed chunks of
+// kChunk, taken in parallel), each chunk as a tile of the renderer: `decide(i, ray)` answers
+// test i as a shadow policy does (kTrace: trace `ray`); the rays to trace go to `engine` in
+// one batch per chunk, through `tracer` where it traces them itself (the shadow cache, which
+// starts each chunk empty, as each tile). `answers` gets 1 for blocked.
+template <class Engine, class Decide, class Tracer = TraceAllShadows>
 double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::vector<std::uint8_t>& answers,
-                         const std::function<void()>& step, Decide&& decide) {
+                         const std::function<void()>& step, Decide&& decide, const std::vector<ShadowTest>& tests,
+                         const Tracer& tracer = {}) {
   answers.assign(n, 0);
   tbb::enumerable_thread_specific<ChunkScratch> scratch;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
   double best = 1e300;
   for (int r = 0; r < repeats; ++r) {
     Stopwatch clock;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kChunk), [&](const tbb::blocked_range<std::size_t>& range) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks), [&](const tbb::blocked_range<std::size_t>& range) {
       ChunkScratch& s = scratch.local();
-      for (std::size_t begin = range.begin(); begin < range.end(); begin += kChunk) {
-        const std::size_t end = std::min(range.end(), begin + kChunk);
+      for (std::size_t c = range.begin(); c < range.end(); ++c) {
+        const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
+        begin_shadow_tile(tracer);
         s.rays.clear();
+        s.lights.clear();
         s.slots.clear();
         Ray ray;
         for (std::size_t i = begin; i < end; ++i) {
           const ShadowDecision d = decide(i, ray);
           if (d == ShadowDecision::kTrace) {
             s.rays.push_back(ray);
+            s.lights.push_back(tests[i].query.light);
             s.slots.push_back(static_cast<std::uint32_t>(i - begin));
           } else {
             answers[i] = d == ShadowDecision::kOccluded ? 1 : 0;
           }
         }
         s.blocked.resize(s.rays.size());
-        engine.occluded(std::span<const Ray>(s.rays), std::span<std::uint8_t>(s.blocked));
-        for (std::size_t j = 0; j < s.slots.size(); ++j) answers[begin + s.slots[j]] = s.blocked[j];
+        trace_shadow_batch(engine, tracer, std::span<const Ray>(s.rays), std::span<const std::uint32_t>(s.lights),
+                           std::span<std::uint8_t>(s.blocked));
+        for (std::size_t j = 0; j < s.slots.size(); ++j) answers[begin + s.slots[j]] = s.blocked[j] != kShadowClear;
       }
     });
     best = std::min(best, clock.seconds());
@@ -156,32 +171,65 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
   };
   Progress progress("bench lvb");
   std::uint64_t done = 0;
-  const std::uint64_t steps = (args.no_classes ? 5 : 7) * static_cast<std::uint64_t>(args.repeats);
+  const std::uint64_t steps = (args.no_classes ? 7 : 11) * static_cast<std::uint64_t>(args.repeats);
   const std::function<void()> step = [&] { progress.update(++done, steps); };
   std::vector<PassTime> passes;
   std::vector<std::uint8_t> off, paper, exact, scratch;
-  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, step, trace_all)});
+  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, step, trace_all, tests)});
   const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& answers) {
     const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
-    return best_pass_seconds(args.repeats, n, kd, answers, step, [&](std::size_t i, Ray& ray) {
-      ray = tests[i].ray;
-      return policy.decide(tests[i].query, ray);
-    });
+    return best_pass_seconds(
+        args.repeats, n, kd, answers, step,
+        [&](std::size_t i, Ray& ray) {
+          ray = tests[i].ray;
+          return policy.decide(tests[i].query, ray);
+        },
+        tests);
   };
   passes.push_back({"kd-tree, LVB paper", bit_one, with_policy(LvbMode::kPaper, paper)});
   passes.push_back({"kd-tree, LVB exact", bit_one, with_policy(LvbMode::kExact, exact)});
-  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_all)});
+  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_all, tests)});
   const std::size_t embree_differences = count_differences(off, scratch);
-  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_bit_one)});
+  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_bit_one, tests)});
   std::vector<std::uint8_t> by_class_kd, by_class_embree;
   if (!args.no_classes) {
-    passes.push_back({"kd-tree, classes", class_traced, best_pass_seconds(args.repeats, n, kd, by_class_kd, step, by_classes)});
+    passes.push_back({"kd-tree, classes", class_traced, best_pass_seconds(args.repeats, n, kd, by_class_kd, step, by_classes, tests)});
     passes.push_back({"Embree, classes", class_traced,
-                      best_pass_seconds(args.repeats, n, embree_engine, by_class_embree, step, by_classes)});
-    progress.finish();
+                      best_pass_seconds(args.repeats, n, embree_engine, by_class_embree, step, by_classes, tests)});
     if (count_differences(off, by_class_kd) != 0)
       throw std::runtime_error("bench lvb: the visibility classes disagreed with the full shadow rays (a bug)");
   }
+  // The shadow cache, alone and after the classes, on both engines: a fresh policy per pass;
+  // every chunk starts with an empty cache, so each repeat has the same hits.
+  ShadowCacheOptions cache_options;
+  cache_options.grid = args.cache_grid;
+  const auto with_cache = [&](const char* name, const auto& engine, const ClassShadowPolicy* by) {
+    const ShadowCachePolicy policy(triangles, scene.lights.size(), cache_options, by);
+    std::vector<std::uint8_t> answers;
+    PassTime p{name, 0, best_pass_seconds(
+                            args.repeats, n, engine, answers, step,
+                            [&](std::size_t i, Ray& ray) {
+                              ray = tests[i].ray;
+                              return policy.decide(tests[i].query, ray);
+                            },
+                            tests, policy)};
+    std::uint64_t hits = 0;
+    for (const CacheLightCounts& c : policy.counts()) hits += c.hits;
+    p.cache_hits = hits / static_cast<std::uint64_t>(args.repeats);
+    p.rays = (by ? class_traced : n) - *p.cache_hits;
+    p.differences = count_differences(off, answers);
+    // The kd-tree is exact, and so is a cache hit: its answers must be the full rays'.
+    if (std::string(name).starts_with("kd-tree") && p.differences != 0)
+      throw std::runtime_error("bench lvb: " + p.name + " disagreed with the full shadow rays (a bug)");
+    passes.push_back(p);
+  };
+  with_cache("kd-tree, cache", kd, nullptr);
+  with_cache("Embree, cache", embree_engine, nullptr);
+  if (!args.no_classes) {
+    with_cache("kd-tree, classes+cache", kd, &class_policy);
+    with_cache("Embree, classes+cache", embree_engine, &class_policy);
+  }
+  progress.finish();
   const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
   if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
 
@@ -198,10 +246,19 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
                                                            {"preprocess_seconds", classes.seconds},
                                                            {"memory_bytes", classes.table.memory_bytes()},
                                                            {"decided_share", n ? 1.0 - double(class_traced) / double(n) : 0.0}}}});
-    for (const PassTime& p : passes)
-      j["passes"].push_back({{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
-                             {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
-                             {"speedup_over_embree_all", p.seconds > 0 ? peer / p.seconds : 0.0}});
+    j["cache"] = {{"grid", cache_options.grid}, {"cells_per_light", ShadowCache::cells_for(cache_options.grid)},
+                  {"batch", cache_options.batch}};
+    for (const PassTime& p : passes) {
+      nlohmann::json row = {{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
+                            {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
+                            {"speedup_over_embree_all", p.seconds > 0 ? peer / p.seconds : 0.0}};
+      if (p.cache_hits) {
+        row["cache_hits"] = *p.cache_hits;
+        row["cache_hit_share"] = p.rays + *p.cache_hits ? double(*p.cache_hits) / double(p.rays + *p.cache_hits) : 0.0;
+        row["answers_differing_from_lvb_off"] = p.differences;
+      }
+      j["passes"].push_back(row);
+    }
     write_stdout(j.dump(2) + '\n');
     return;
   }
@@ -215,9 +272,17 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     std::printf("The visibility classes (depth %d, %.3f s, %s) decide %.2f%% of the tests without a ray, all as the full rays do\n",
               args.classes_depth, classes.seconds, memory_text(classes.table.memory_bytes()).c_str(),
               n ? 100.0 * (1.0 - double(class_traced) / double(n)) : 0.0);
-  std::printf("%-20s %12s %10s %10s %12s\n", "", "full rays", "time", "vs off", "vs Embree");
-  for (const PassTime& p : passes)
-    std::printf("%-20s %12zu %8.3f s %9.2fx %11.2fx\n", p.name.c_str(), p.rays, p.seconds, base / p.seconds, peer / p.seconds);
+  std::printf("The shadow cache (grid %d: %u cells per light, batches of %d rays) answers a test left to a ray when its "
+              "cell's last occluder blocks it; every cache hit is exact\n",
+              cache_options.grid, ShadowCache::cells_for(cache_options.grid), cache_options.batch);
+  std::printf("%-24s %12s %10s %10s %12s %11s\n", "", "full rays", "time", "vs off", "vs Embree", "cache hits");
+  for (const PassTime& p : passes) {
+    std::printf("%-24s %12zu %8.3f s %9.2fx %11.2fx", p.name.c_str(), p.rays, p.seconds, base / p.seconds, peer / p.seconds);
+    if (p.cache_hits)
+      std::printf(" %10.2f%%", p.rays + *p.cache_hits ? 100.0 * double(*p.cache_hits) / double(p.rays + *p.cache_hits) : 0.0);
+    std::printf("\n");
+  }
+  std::printf("cache hits: share of the tests left to a ray (by the classes, or all) answered by the cache\n");
   std::printf("vs X = X's time / this time (> 1: faster); best of %d runs each\n", args.repeats);
 }
 
@@ -225,7 +290,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
 
 void register_bench_lvb(CLI::App& bench) {
   auto args = std::make_shared<BenchLvbArgs>();
-  CLI::App* cmd = bench.add_subcommand("lvb", "Shadow pass with LVB off, paper and exact and with the visibility classes vs Embree rtcOccluded1, same tests, same threads");
+  CLI::App* cmd = bench.add_subcommand("lvb", "Shadow pass with LVB off, paper and exact, the visibility classes and the shadow cache vs Embree rtcOccluded1, same tests, same threads");
   add_scene_options(*cmd, args->scene);
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box for the bits: cell or tight")
@@ -235,6 +300,9 @@ void register_bench_lvb(CLI::App& bench) {
   cmd->add_option("--threads", args->threads, "Worker threads, used as given (default: all cores)")->check(CLI::Range(1, 1024));
   cmd->add_option("--classes-depth", args->classes_depth, "Subdivision levels of the visibility classes' passes")
       ->check(CLI::Range(0, 12))->capture_default_str();
+  cmd->add_option("--cache-grid", args->cache_grid,
+                  "Shadow cache passes: cells per cube-face edge of each light's direction grid (0: the last occluder only)")
+      ->check(CLI::Range(0, kMaxShadowCacheGrid))->capture_default_str();
   cmd->add_flag("--no-classes", args->no_classes, "Leave out the visibility classes' passes (their preprocess is slow where lights are far)");
   cmd->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON on stdout");

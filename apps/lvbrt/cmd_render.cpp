@@ -3,6 +3,7 @@
 // warnings and progress go to stderr.
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -50,6 +51,7 @@ struct RenderArgs {
   int lvb_debug_light = -1;
   std::string lvb_debug_image;
   int classes_depth = ClassOptions{}.max_depth;
+  int cache_grid = ShadowCacheOptions{}.grid;
 };
 
 /// The options once checked against each other.
@@ -59,6 +61,7 @@ struct RenderPlan {
   LvbMode lvb_mode = LvbMode::kOff;
   LvbBounds lvb_bounds = LvbBounds::kTight;
   bool classes = false;  ///< --lvb classes: the per-triangle visibility classes, on either engine
+  bool cache = false;    ///< --lvb cache or classes+cache: the shadow cache (after the classes), either engine
   ImageEncoding encoding;
 };
 
@@ -84,6 +87,16 @@ struct ClassRun {
   bool identical_to_baseline = false;
 };
 
+/// What the shadow cache did in a render (--lvb cache, classes+cache).
+struct CacheRun {
+  ShadowCacheOptions options;
+  bool verified = false;
+  std::vector<CacheLightCounts> counts;
+  std::vector<ClassLightCounts> class_counts;  ///< classes+cache, verified: the classes' wrong decisions
+  std::optional<RenderStats> baseline;
+  bool identical_to_baseline = false;
+};
+
 struct EngineRun {
   std::string engine;
   double build_seconds = 0;
@@ -92,6 +105,7 @@ struct EngineRun {
   Image8 png;  ///< the 8-bit image (what a PNG holds; compared between engines)
   std::optional<LvbRun> lvb;
   std::optional<ClassRun> classes;
+  std::optional<CacheRun> cache;
   std::filesystem::path debug_image;  ///< --lvb-debug-light's picture (kd-tree run only)
   int debug_light = -1;
   LightTestTotals debug_totals;
@@ -155,6 +169,43 @@ nlohmann::json classes_json(const ClassRun& c, const RenderStats& s) {
   return j;
 }
 
+nlohmann::json cache_json(const CacheRun& c, const RenderStats& s) {
+  nlohmann::json lights = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.counts.size(); ++i) {
+    const CacheLightCounts& k = c.counts[i];
+    const LightStats& l = s.lights[i];
+    const std::uint64_t asked = l.tests - l.facing_away;  // tests facing the light
+    nlohmann::json row = {{"light", i},
+                          {"tests", asked},
+                          {"decided_lit", l.decided_lit},
+                          {"decided_shadowed", l.decided_occluded},
+                          {"cache_hits", l.cache_hits},
+                          {"traced", l.traced},
+                          {"cache_hit_share", k.probed ? double(l.cache_hits) / double(k.probed) : 0.0},
+                          {"answered_without_a_ray",
+                           asked ? double(l.decided_lit + l.decided_occluded + l.cache_hits) / double(asked) : 0.0}};
+    if (c.verified) {
+      const ClassLightCounts none;
+      const ClassLightCounts& d = c.class_counts.empty() ? none : c.class_counts[i];
+      row["wrong_cache_hits"] = k.wrong;
+      row["wrong"] = k.wrong + d.wrong_lit + d.wrong_shadowed;
+      // Truly unoccluded among the tests facing the light: traced and clear, decided lit and
+      // clear, decided shadowed or answered by the cache but clear.
+      const std::uint64_t unoccluded = (l.traced - l.occluded) + (l.decided_lit - d.wrong_lit) + d.wrong_shadowed + k.wrong;
+      row["oracle_unoccluded"] = asked ? double(unoccluded) / double(asked) : 0.0;
+    }
+    lights.push_back(row);
+  }
+  nlohmann::json j = {{"grid", c.options.grid}, {"cells_per_light", ShadowCache::cells_for(c.options.grid)},
+                      {"batch", c.options.batch}, {"verified", c.verified}, {"per_light", lights},
+                      {"shadow_seconds", s.times.shadow}};
+  if (c.baseline) {
+    j["shadow_seconds_without_culling"] = c.baseline->times.shadow;
+    j["identical_to_culling_off"] = c.identical_to_baseline;
+  }
+  return j;
+}
+
 // out.png -> out.lvb-light2.png, unless --lvb-debug-image names the file.
 std::filesystem::path debug_image_path(const RenderArgs& args) {
   if (!args.lvb_debug_image.empty()) return args.lvb_debug_image;
@@ -183,18 +234,22 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
     throw UsageError("--engine: expected kdtree, embree or both, got '" + args.engine + "'");
   plan.both = args.engine == "both";
   plan.engines = plan.both ? std::vector<std::string>{"kdtree", "embree"} : std::vector<std::string>{args.engine};
-  plan.classes = args.lvb == "classes";
-  plan.lvb_mode = plan.classes ? LvbMode::kOff : parse_lvb_mode(args.lvb);
+  plan.classes = args.lvb == "classes" || args.lvb == "classes+cache";
+  plan.cache = args.lvb == "cache" || args.lvb == "classes+cache";
+  plan.lvb_mode = plan.classes || plan.cache ? LvbMode::kOff : parse_lvb_mode(args.lvb);
   plan.lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
-  if (args.engine == "embree" && !plan.classes)
+  // The classes need a kd-tree for their candidates even when Embree traces the rays, and
+  // the cache's verification traces with the kd-tree (it is exact).
+  if (args.engine == "embree" && !plan.classes && !(plan.cache && args.lvb_verify))
     refuse_if_given(cmd, kd_option_names(), "Embree builds its own BVH (--engine embree)");
-  if (!plan.classes) refuse_if_given(cmd, {"--classes-depth"}, "only with --lvb classes");
-  if (plan.classes) {
-    // The classes need a kd-tree for their candidates even when Embree traces the rays.
-    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb classes (no leaf bits)");
+  if (!plan.classes) refuse_if_given(cmd, {"--classes-depth"}, "only with --lvb classes or classes+cache");
+  if (!plan.cache) refuse_if_given(cmd, {"--cache-grid"}, "only with --lvb cache or classes+cache");
+  if (plan.classes || plan.cache) {
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb " + args.lvb + " (no leaf bits)");
   } else if (plan.lvb_mode == LvbMode::kOff) {
     refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "only with --lvb paper or exact");
-    refuse_if_given(cmd, {"--lvb-verify", "--lvb-baseline", "--lvb-debug-light"}, "only with --lvb paper, exact or classes");
+    refuse_if_given(cmd, {"--lvb-verify", "--lvb-baseline", "--lvb-debug-light"},
+                    "only with --lvb paper, exact, classes, cache or classes+cache");
   } else if (args.engine != "kdtree") {
     throw UsageError("--lvb: LVB culling needs the kd-tree (--engine kdtree)");
   }
@@ -256,7 +311,7 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
     lights.push_back({{"light", i}, {"name", p.name}, {"position", {p.position.x, p.position.y, p.position.z}},
                       {"tests", l.tests}, {"traced", l.traced}, {"occluded", l.occluded},
                       {"skipped_facing_away", l.facing_away}, {"decided_lit", l.decided_lit},
-                      {"decided_occluded", l.decided_occluded}});
+                      {"decided_occluded", l.decided_occluded}, {"cache_hits", l.cache_hits}});
   }
   const PhaseTimes& t = s.times;
   const double sum = t.total() > 0 ? t.total() : 1;
@@ -275,6 +330,7 @@ nlohmann::json run_json(const EngineRun& run, const Scene& scene) {
           {"shadow_per_light", lights},
           {"lvb", run.lvb ? lvb_json(*run.lvb, s) : nlohmann::json(nullptr)},
           {"classes", run.classes ? classes_json(*run.classes, s) : nlohmann::json(nullptr)},
+          {"cache", run.cache ? cache_json(*run.cache, s) : nlohmann::json(nullptr)},
           {"lvb_debug", run.debug_image.empty() ? nlohmann::json(nullptr) : debug_json(run)},
           {"hits",
            {{"primary", s.primary_hits}, {"reflection", s.reflection_hits}, {"refraction", s.refraction_hits},
@@ -335,7 +391,9 @@ std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
                             lvb.identical_to_baseline, "LVB");
 }
 
-std::string classes_summary(const ClassRun& c, const RenderStats& s) {
+// With `tail` false (classes+cache: the cache's sentence ends the summary) the sentence stops
+// after the counts.
+std::string classes_summary(const ClassRun& c, const RenderStats& s, bool tail = true) {
   std::uint64_t lit = 0, shadowed = 0, traced = 0, wrong = 0;
   for (const ClassLightCounts& k : c.counts) {
     lit += k.decided_lit, shadowed += k.decided_shadowed, traced += k.traced;
@@ -349,7 +407,22 @@ std::string classes_summary(const ClassRun& c, const RenderStats& s) {
                 c.depth, c.preprocess_seconds, memory_text(c.memory_bytes).c_str(), grouped(lit + shadowed).c_str(),
                 grouped(asked).c_str(), asked ? 100.0 * double(lit + shadowed) / double(asked) : 0.0,
                 grouped(lit).c_str(), grouped(shadowed).c_str());
+  if (!tail) return std::string(buf, std::strlen(buf) - 2) + ".";
   return buf + culling_tail(c.verified, wrong, "every decided test traced to check", s, c.baseline,
+                            c.identical_to_baseline, "culling");
+}
+
+std::string cache_summary(const CacheRun& c, const RenderStats& s) {
+  std::uint64_t probed = 0, hits = 0, wrong = 0;
+  for (const CacheLightCounts& k : c.counts) probed += k.probed, hits += k.hits, wrong += k.wrong;
+  for (const ClassLightCounts& k : c.class_counts) wrong += k.wrong_lit + k.wrong_shadowed;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "Shadow cache (grid %d, %u cells per light): %s of %s tests left to a ray (%.2f%%) answered by a "
+                "cached occluder without tracing; ",
+                c.options.grid, ShadowCache::cells_for(c.options.grid), grouped(hits).c_str(), grouped(probed).c_str(),
+                probed ? 100.0 * double(hits) / double(probed) : 0.0);
+  return buf + culling_tail(c.verified, wrong, "every cache hit and decided test traced to check", s, c.baseline,
                             c.identical_to_baseline, "culling");
 }
 
@@ -373,7 +446,8 @@ void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, con
                (unsigned long long)s.hits(), mrays(s), 100 * t.primary / sum, 100 * t.secondary / sum,
                100 * t.shadow / sum, 100 * t.shading / sum, t.total());
   if (run.lvb) std::fprintf(out, " %s", lvb_summary(*run.lvb, s).c_str());
-  if (run.classes) std::fprintf(out, " %s", classes_summary(*run.classes, s).c_str());
+  if (run.classes) std::fprintf(out, " %s", classes_summary(*run.classes, s, !run.cache).c_str());
+  if (run.cache) std::fprintf(out, " %s", cache_summary(*run.cache, s).c_str());
   std::fprintf(out, " Wrote %s.\n", written.c_str());
   if (!run.debug_image.empty()) {
     const LightTestTotals& d = run.debug_totals;
@@ -441,9 +515,57 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
   run.lvb = std::move(lvb);
 }
 
+// --lvb-baseline: the same render on run.engine without culling, for the shadow time and the
+// image comparison.
+template <class Engine>
+void render_baseline(const Scene& scene, const Engine& engine, const RenderOptions& options, const EngineRun& run,
+                     std::optional<RenderStats>& baseline, bool& identical) {
+  Progress progress("render " + run.engine + ", culling off");
+  const RenderResult off =
+      render(scene, engine, options, [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+  baseline = off.stats;
+  identical = off.image.pixels == run.result.image.pixels;
+}
+
+// A render on `engine` through the shadow cache, after the classes when `classes` is given
+// (--lvb classes+cache). `tree` (may be null on Embree without --lvb-verify) verifies: as for
+// the classes, a separate pass traces every cache hit and decided test with the exact kd-tree.
+template <class Engine>
+void render_through_cache(const Scene& scene, std::span<const TriangleVertices> triangles, const KdTree* tree,
+                          const Engine& engine, const RenderOptions& options, const RenderArgs& args,
+                          const ClassTable* classes, EngineRun& run) {
+  CacheRun c;
+  c.options.grid = args.cache_grid;
+  c.verified = args.lvb_verify;
+  const auto render_pass = [&](const std::string& what, const KdTree* verify, const RenderOptions& o) {
+    Progress progress("render " + run.engine + ", " + what);
+    std::optional<ClassShadowPolicy> deciding;
+    if (classes) deciding.emplace(*classes, verify);
+    const ShadowCachePolicy policy(triangles, scene.lights.size(), c.options, deciding ? &*deciding : nullptr, verify);
+    RenderResult r =
+        render(scene, engine, o, policy, [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+    c.counts = policy.counts();
+    if (deciding) c.class_counts = deciding->counts();
+    return r;
+  };
+  run.result = render_pass("shadow cache", nullptr, options);
+  if (args.lvb_verify) {
+    const std::vector<CacheLightCounts> timed = c.counts;
+    RenderOptions plain = options;
+    plain.light_map = -1;
+    render_pass("verifying the shadow cache", tree, plain);
+    for (std::size_t l = 0; l < timed.size(); ++l)
+      if (timed[l].hits != c.counts[l].hits)
+        throw std::runtime_error("the verifying render's cache hits differ from the timed one's (a bug)");
+  }
+  if (args.lvb_baseline) render_baseline(scene, engine, options, run, c.baseline, c.identical_to_baseline);
+  run.cache = std::move(c);
+}
+
 // A render on `engine` culled by the per-triangle visibility classes, computed here over a
-// kd-tree (which also verifies: it is exact). As with LVB, verification and the baseline are
-// separate passes, so the timed render's shadow time is culling's own.
+// kd-tree (which also verifies: it is exact), then through the shadow cache with --lvb
+// classes+cache. As with LVB, verification and the baseline are separate passes, so the timed
+// render's shadow time is culling's own.
 template <class Engine>
 void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& engine, const RenderOptions& options,
                          const RenderArgs& args, EngineRun& run) {
@@ -463,6 +585,12 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
   }
   c.preprocess_seconds = classes.seconds;
   c.memory_bytes = classes.table.memory_bytes();
+  if (args.lvb == "classes+cache") {
+    render_through_cache(scene, tree.triangles(), &tree, engine, options, args, &classes.table, run);
+    c.counts = run.cache->class_counts;
+    run.classes = std::move(c);
+    return;
+  }
   const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
   {
     Progress progress("render " + run.engine + ", visibility classes");
@@ -478,12 +606,7 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
     render(scene, engine, plain, checking, progress_of(progress));
     c.counts = checking.counts();
   }
-  if (args.lvb_baseline) {
-    Progress progress("render " + run.engine + ", culling off");
-    const RenderResult off = render(scene, engine, options, progress_of(progress));
-    c.baseline = off.stats;
-    c.identical_to_baseline = off.image.pixels == run.result.image.pixels;
-  }
+  if (args.lvb_baseline) render_baseline(scene, engine, options, run, c.baseline, c.identical_to_baseline);
   run.classes = std::move(c);
 }
 
@@ -532,6 +655,17 @@ void run_render(const CLI::App& cmd, const RenderArgs& args) {
           const EmbreeScene embree(triangles, workers.count());
           run.build_seconds = embree.build_seconds();
           render_with_classes(scene, tree, embree, options, args, run);
+        }
+      } else if (plan.cache) {
+        std::optional<KdTree> tree;  // the kd-tree engine's, or the verification's
+        if (e == "kdtree" || args.lvb_verify) tree = KdTree::build(triangles, kd);
+        if (e == "kdtree") {
+          run.build_seconds = tree->stats().build_seconds;
+          render_through_cache(scene, triangles, &*tree, *tree, options, args, nullptr, run);
+        } else {
+          const EmbreeScene embree(triangles, workers.count());
+          run.build_seconds = embree.build_seconds();
+          render_through_cache(scene, triangles, tree ? &*tree : nullptr, embree, options, args, nullptr, run);
         }
       } else {
         Progress progress("render " + e);
@@ -626,11 +760,17 @@ void register_render(CLI::App& app) {
   cmd->add_option("--json", args->json, "Write statistics as JSON to FILE (- for stdout)");
   auto* lvb = cmd->add_option_group("LVB", "Light visibility bit shadow-test culling (docs/lvb.md)");
   lvb->add_option("--lvb", args->lvb,
-                  "off, paper (bit 0 skips the shadow ray), exact (bit 0 tests the leaf's own triangles) or classes "
-                  "(per-triangle visibility classes: proven lit or shadowed parts need no ray; either engine)")
-      ->check(CLI::IsMember({"off", "paper", "exact", "classes"}))->capture_default_str();
+                  "off, paper (bit 0 skips the shadow ray), exact (bit 0 tests the leaf's own triangles), classes "
+                  "(per-triangle visibility classes: proven lit or shadowed parts need no ray), cache (a ray to trace "
+                  "first tests the last occluder found in its direction from the light) or classes+cache (the cache "
+                  "for what the classes leave); classes and cache on either engine")
+      ->check(CLI::IsMember({"off", "paper", "exact", "classes", "cache", "classes+cache"}))->capture_default_str();
   lvb->add_option("--classes-depth", args->classes_depth, "--lvb classes: subdivision levels below each triangle")
       ->check(CLI::Range(0, 12))->capture_default_str();
+  lvb->add_option("--cache-grid", args->cache_grid,
+                  "--lvb cache, classes+cache: cells per cube-face edge of each light's direction grid (6 x N^2 cells; "
+                  "0: one, the last occluder only)")
+      ->check(CLI::Range(0, kMaxShadowCacheGrid))->capture_default_str();
   lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");

@@ -45,7 +45,7 @@ lvbrt_add_module(visibility
 lvbrt_add_module(render
   SOURCES render/ray_sets.cpp render/image.cpp render/texture_sampler.cpp render/surface.cpp
           render/render_stats.cpp render/render_options.cpp render/renderer.cpp render/lvb_shadow_policy.cpp
-          render/class_shadow_policy.cpp
+          render/class_shadow_policy.cpp render/shadow_cache.cpp
           render/light_test_map.cpp render/shadow_workload.cpp render/image_file.cpp
   LIBS PRIVATE PkgConfig::STB OpenEXR::OpenEXR
   DEPENDS lvb visibility accel scene)

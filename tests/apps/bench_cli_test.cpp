@@ -40,7 +40,7 @@ TEST(BenchCli, LvbShadowPassCountsMatchTheRender) {
   EXPECT_EQ(tests, facing);
   EXPECT_GT(culled, 0u);
   const nlohmann::json& p = b["passes"];
-  ASSERT_EQ(p.size(), 5u);  // --no-classes: the LVB passes only
+  ASSERT_EQ(p.size(), 7u);  // --no-classes: the LVB passes and the cache alone
   EXPECT_EQ(p[0]["rays_traced"].get<std::uint64_t>(), tests);               // off
   EXPECT_EQ(p[1]["rays_traced"].get<std::uint64_t>(), tests - culled);      // paper
   EXPECT_EQ(p[2]["rays_traced"], p[1]["rays_traced"]);                      // exact traces the same bit-1 rays
@@ -58,7 +58,7 @@ TEST(BenchCli, LvbClassesPassesTraceWhatTheClassesLeave) {
   ASSERT_EQ(bench.status, 0) << bench.err;
   const nlohmann::json b = nlohmann::json::parse(bench.out);
   const nlohmann::json& p = b["passes"];
-  ASSERT_EQ(p.size(), 7u);
+  ASSERT_EQ(p.size(), 11u);
   const std::uint64_t tests = b["shadow_tests"];
   const double decided = b["classes"]["decided_share"];
   EXPECT_GT(decided, 0.0);
@@ -70,10 +70,38 @@ TEST(BenchCli, LvbClassesPassesTraceWhatTheClassesLeave) {
   EXPECT_GT(b["classes"]["memory_bytes"].get<double>(), 0);
 }
 
+TEST(BenchCli, LvbCachePassesAnswerAsTheFullRays) {
+  LVBRT_REQUIRE_CLI();
+  const CliRun bench = lvbrt::testing::run_lvbrt(
+      "bench lvb builtin:cornell --width 48 --height 36 --repeats 2 --classes-depth 1 --cache-grid 4 --json");
+  ASSERT_EQ(bench.status, 0) << bench.err;
+  const nlohmann::json b = nlohmann::json::parse(bench.out);
+  const nlohmann::json& p = b["passes"];
+  ASSERT_EQ(p.size(), 11u);
+  EXPECT_EQ(b["cache"]["grid"], 4);
+  EXPECT_EQ(b["cache"]["cells_per_light"], 96);
+  const std::uint64_t tests = b["shadow_tests"];
+  const std::uint64_t class_traced = p[5]["rays_traced"];
+  const char* names[] = {"kd-tree, cache", "Embree, cache", "kd-tree, classes+cache", "Embree, classes+cache"};
+  for (int k = 0; k < 4; ++k) {
+    const nlohmann::json& row = p[7 + k];
+    SCOPED_TRACE(names[k]);
+    EXPECT_EQ(row["name"], names[k]);
+    const std::uint64_t hits = row["cache_hits"], traced = row["rays_traced"];
+    EXPECT_GT(hits, 0u);
+    // Rays left to the cache: all tests alone, the classes' TEST ones after them.
+    EXPECT_EQ(traced + hits, k < 2 ? tests : class_traced);
+    EXPECT_NEAR(row["cache_hit_share"].get<double>(), double(hits) / double(traced + hits), 1e-12);
+    EXPECT_GT(row["speedup_over_embree_all"].get<double>(), 0.0);
+    if (k % 2 == 0) EXPECT_EQ(row["answers_differing_from_lvb_off"], 0);  // the kd-tree rows are checked
+  }
+}
+
 TEST(BenchCli, LvbRejectsBadOptions) {
   LVBRT_REQUIRE_CLI();
   for (const char* args : {"bench lvb builtin:cornell --lvb-bounds box", "bench lvb builtin:cornell --repeats 0",
-                           "bench lvb builtin:cornell --kd-preset nope", "bench lvb"}) {
+                           "bench lvb builtin:cornell --kd-preset nope", "bench lvb builtin:cornell --cache-grid 65",
+                           "bench lvb"}) {
     const CliRun r = lvbrt::testing::run_lvbrt(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
     EXPECT_EQ(r.out, "") << args;

@@ -25,6 +25,8 @@ EmbreeScene::EmbreeScene(std::span<const TriangleVertices> triangles, int thread
   if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
   Stopwatch clock;
   impl_->scene = rtcNewScene(impl_->device);
+  // occluder() passes a filter function in its context; the other queries pass none.
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
       geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), triangles.size() * 3 + 1));
@@ -94,6 +96,37 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   RTCRay r = to_rtc(ray);
   rtcOccluded1(impl_->scene, &context, &r);
   return r.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+namespace {
+
+// The context of occluder(): Embree's, extended by the triangle the filter saw (the context
+// pointer Embree hands the filter is the one passed to rtcOccluded1).
+struct OccluderContext {
+  RTCIntersectContext context;
+  std::uint32_t triangle = kNoHit;
+};
+
+// Accepts every hit (valid stays set, so the answer is rtcOccluded1's own) and records it.
+void record_occluder(const RTCFilterFunctionNArguments* args) {
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i] != 0) {
+      reinterpret_cast<OccluderContext*>(args->context)->triangle = RTCHitN_primID(args->hit, args->N, i);
+      return;
+    }
+}
+
+}  // namespace
+
+std::uint32_t EmbreeScene::occluder(const Ray& ray) const {
+  OccluderContext c;
+  rtcInitIntersectContext(&c.context);
+  c.context.filter = record_occluder;
+  RTCRay r = to_rtc(ray);
+  rtcOccluded1(impl_->scene, &c.context, &r);
+  if (!(r.tfar < 0)) return kNoHit;
+  if (c.triangle == kNoHit) throw std::logic_error("Embree reported an occlusion without calling the context filter");
+  return c.triangle;
 }
 
 void EmbreeScene::intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {

@@ -25,6 +25,10 @@ class EmbreeScene {
   RayHit intersect(const Ray& ray) const;
   /// rtcOccluded1.
   bool occluded(const Ray& ray) const;
+  /// rtcOccluded1 answering with the triangle Embree found blocking (kNoHit: none), through a
+  /// context filter function that records the hit it accepts. Embree's test is not ours: the
+  /// triangle is a candidate (the shadow cache tests it again with the watertight test).
+  std::uint32_t occluder(const Ray& ray) const;
 
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const;
   void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const;

@@ -62,6 +62,9 @@ class KdTree {
   RayHit intersect(const Ray& ray) const;
   /// Whether anything is hit on [ray.tmin, ray.tmax] (stops at the first hit).
   bool occluded(const Ray& ray) const;
+  /// The same query, answering with the blocking triangle it found (the first in traversal
+  /// order; kNoHit when nothing blocks): what the shadow cache keeps.
+  std::uint32_t occluder(const Ray& ray) const;
 
   /// Batch queries, parallel over rays. Coherent rays (similar directions, e.g. camera rays
   /// in image order, shadow rays of neighbouring pixels to one light) are traced as packets;
@@ -71,6 +74,8 @@ class KdTree {
   /// The same on the calling thread, for callers that are parallel already (one tile each).
   void intersect_serial(std::span<const Ray> rays, std::span<RayHit> hits) const;
   void occluded_serial(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const;
+  /// occluder() of each ray, on the calling thread (packets as occluded_serial).
+  void occluders_serial(std::span<const Ray> rays, std::span<std::uint32_t> occluders) const;
 
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<std::uint32_t>& triangle_indices() const { return indices_; }

@@ -377,7 +377,7 @@ struct AnyHitLeaves {
   std::span<const Ray* const> rays;
   const PacketWatertight& wray;
   VFloat tmax;
-  unsigned blocked = 0;
+  std::array<std::uint32_t, W> occluder;  // per lane, the first triangle that blocked it (kNoHit: none)
 
   VFloat far() const { return tmax; }
   VMask visit(std::uint32_t node, unsigned lanes) {
@@ -386,11 +386,11 @@ struct AnyHitLeaves {
     VFloat t, u, v, err;
     for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node])) {
       const unsigned h = wray.test(triangles[tri], lanes, tmax, VMask{} - 1, rays, t, u, v, err);
+      for_each_lane(h, [&](int i) { occluder[i] = tri; });
       hit |= h;
       lanes &= ~h;
       if (!lanes) break;
     }
-    blocked |= hit;
     VMask m{};
     for_each_lane(hit, [&](int i) { m[i] = -1; });
     return m;
@@ -425,16 +425,29 @@ struct ClosestHitLeaves {
   }
 };
 
-}  // namespace
-
-void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
+// The any-hit walk of a packet: each lane's blocking triangle (kNoHit: none).
+std::array<std::uint32_t, W> any_hit_packet(const KdTree& tree, std::span<const Ray* const> rays) {
   const PacketRays p = load_packet(tree, rays);
   const PacketWatertight wray(p, rays);
   VFloat tmax = splat(0.0f);
   for (std::size_t i = 0; i < rays.size(); ++i) tmax[i] = rays[i]->tmax;
-  AnyHitLeaves leaves{tree, rays, wray, tmax};
+  std::array<std::uint32_t, W> none;
+  none.fill(kNoHit);
+  AnyHitLeaves leaves{tree, rays, wray, tmax, none};
   traverse_packet<false>(tree, p, leaves);
-  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = (leaves.blocked >> i) & 1u;
+  return leaves.occluder;
+}
+
+}  // namespace
+
+void occluded_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint8_t*> blocked) {
+  const std::array<std::uint32_t, W> occluder = any_hit_packet(tree, rays);
+  for (std::size_t i = 0; i < rays.size(); ++i) *blocked[i] = occluder[i] != kNoHit;
+}
+
+void occluders_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<std::uint32_t*> occluders) {
+  const std::array<std::uint32_t, W> occluder = any_hit_packet(tree, rays);
+  for (std::size_t i = 0; i < rays.size(); ++i) *occluders[i] = occluder[i];
 }
 
 void intersect_packet(const KdTree& tree, std::span<const Ray* const> rays, std::span<RayHit*> hits) {
@@ -554,6 +567,13 @@ void occluded_range(const KdTree& tree, std::span<const Ray> rays, std::span<std
       [&](const Ray& ray) { return std::uint8_t{occluded_single(tree, ray)}; });
 }
 
+void occluders_range(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint32_t> occluders,
+                     std::size_t begin, std::size_t end) {
+  trace_range(
+      rays, occluders, begin, end, [&](auto group, auto outs) { occluders_packet(tree, group, outs); },
+      [&](const Ray& ray) { return occluder_single(tree, ray); });
+}
+
 }  // namespace
 
 void intersect_batch(const KdTree& tree, std::span<const Ray> rays, std::span<RayHit> hits) {
@@ -572,6 +592,10 @@ void intersect_serial(const KdTree& tree, std::span<const Ray> rays, std::span<R
 
 void occluded_serial(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
   occluded_range(tree, rays, blocked, 0, rays.size());
+}
+
+void occluders_serial(const KdTree& tree, std::span<const Ray> rays, std::span<std::uint32_t> occluders) {
+  occluders_range(tree, rays, occluders, 0, rays.size());
 }
 
 }  // namespace lvbrt::kd_detail

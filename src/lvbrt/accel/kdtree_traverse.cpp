@@ -46,17 +46,17 @@ RayHit intersect_single(const KdTree& tree, const Ray& ray) {
   return state.best;
 }
 
-bool occluded_single(const KdTree& tree, const Ray& ray) {
-  bool blocked = false;
+std::uint32_t occluder_single(const KdTree& tree, const Ray& ray) {
+  std::uint32_t occluder = kNoHit;
   const WatertightRay wray(ray);
   traverse(
       tree, ray,
       [&](std::uint32_t node) {
-        blocked = any_hit_in_leaf(tree, ray, wray, node);
-        return !blocked;
+        occluder = first_hit_in_leaf(tree, ray, wray, node);
+        return occluder == kNoHit;
       },
       [&] { return ray.tmax; });
-  return blocked;
+  return occluder;
 }
 
 }  // namespace kd_detail
@@ -64,6 +64,8 @@ bool occluded_single(const KdTree& tree, const Ray& ray) {
 RayHit KdTree::intersect(const Ray& ray) const { return kd_detail::intersect_single(*this, ray); }
 
 bool KdTree::occluded(const Ray& ray) const { return kd_detail::occluded_single(*this, ray); }
+
+std::uint32_t KdTree::occluder(const Ray& ray) const { return kd_detail::occluder_single(*this, ray); }
 
 void KdTree::intersect(std::span<const Ray> rays, std::span<RayHit> hits) const {
   kd_detail::intersect_batch(*this, rays, hits);
@@ -79,6 +81,10 @@ void KdTree::intersect_serial(std::span<const Ray> rays, std::span<RayHit> hits)
 
 void KdTree::occluded_serial(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
   kd_detail::occluded_serial(*this, rays, blocked);
+}
+
+void KdTree::occluders_serial(std::span<const Ray> rays, std::span<std::uint32_t> occluders) const {
+  kd_detail::occluders_serial(*this, rays, occluders);
 }
 
 }  // namespace lvbrt

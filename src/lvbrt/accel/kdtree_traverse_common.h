@@ -141,19 +141,24 @@ inline void closest_hit_in_leaf(const KdTree& tree, const Ray& ray, const Watert
 
 // Whether the ray is blocked by triangle `tri` on [tmin, tmax] (an any-hit leaf's step).
 inline bool any_hit_triangle(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t tri) {
-  TriangleHit h;
-  return intersect_watertight(wray, tree.triangles()[tri], ray.tmin, ray.tmax, h);
+  return blocks_segment(wray, ray, tree.triangles()[tri]);
+}
+
+// The first triangle of the leaf hit on [tmin, tmax] (kNoHit: none).
+inline std::uint32_t first_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node) {
+  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node]))
+    if (any_hit_triangle(tree, ray, wray, tri)) return tri;
+  return kNoHit;
 }
 
 // Whether any triangle of the leaf is hit on [tmin, tmax].
 inline bool any_hit_in_leaf(const KdTree& tree, const Ray& ray, const WatertightRay& wray, std::uint32_t node) {
-  for (const std::uint32_t tri : node_triangles(tree, tree.nodes()[node]))
-    if (any_hit_triangle(tree, ray, wray, tri)) return true;
-  return false;
+  return first_hit_in_leaf(tree, ray, wray, node) != kNoHit;
 }
 
 /// Single-ray queries (kdtree_traverse.cpp); the packet code falls back on them.
 RayHit intersect_single(const KdTree& tree, const Ray& ray);
-bool occluded_single(const KdTree& tree, const Ray& ray);
+std::uint32_t occluder_single(const KdTree& tree, const Ray& ray);
+inline bool occluded_single(const KdTree& tree, const Ray& ray) { return occluder_single(tree, ray) != kNoHit; }
 
 }  // namespace lvbrt::kd_detail

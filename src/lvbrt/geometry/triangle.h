@@ -226,4 +226,12 @@ inline bool intersect_watertight(const WatertightRay& r, const TriangleVertices&
   return watertight_detail::finish_hit(r, tri, u, v, w, tmin, tmax, hit, tmax_is_segment_end);
 }
 
+/// Whether `tri` blocks the shadow segment `ray` on [ray.tmin, ray.tmax] (`r` built from `ray`):
+/// the any-hit test of every traversal (kd_detail::any_hit_triangle) and of the shadow cache
+/// (render/shadow_cache.h), so a cached occluder answers exactly as a full traversal would.
+inline bool blocks_segment(const WatertightRay& r, const Ray& ray, const TriangleVertices& tri) {
+  TriangleHit h;
+  return intersect_watertight(r, tri, ray.tmin, ray.tmax, h);
+}
+
 }  // namespace lvbrt

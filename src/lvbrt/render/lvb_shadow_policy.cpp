@@ -17,9 +17,8 @@ bool LvbShadowPolicy::occluded_in_leaf(std::uint32_t leaf, const Ray& ray) const
   // The same watertight test on the same ray as a full trace, so a triangle of this leaf
   // blocks here exactly when it would block there.
   const WatertightRay w(ray);
-  TriangleHit h;
   for (const std::uint32_t tri : tree_.leaf_triangles(leaf))
-    if (intersect_watertight(w, tree_.triangles()[tri], ray.tmin, ray.tmax, h)) return true;
+    if (blocks_segment(w, ray, tree_.triangles()[tri])) return true;
   return false;
 }
 

@@ -37,6 +37,10 @@ class KdTreeEngine {
   /// shadow rays to one light) go as packets; each result equals the single-ray call's.
   void intersect(std::span<const Ray> rays, std::span<RayHit> hits) const { tree_->intersect_serial(rays, hits); }
   void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const { tree_->occluded_serial(rays, blocked); }
+  /// The occluded() batch answering with each ray's blocking triangle (kNoHit: clear).
+  void occluders(std::span<const Ray> rays, std::span<std::uint32_t> triangles) const {
+    tree_->occluders_serial(rays, triangles);
+  }
   const KdTree& tree() const { return *tree_; }
 
  private:
@@ -57,11 +61,22 @@ class EmbreeEngine {
   void occluded(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
     for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = scene_->occluded(rays[i]) ? 1 : 0;
   }
+  /// rtcOccluded1 with the triangle Embree accepted as the blocker (kNoHit: clear).
+  void occluders(std::span<const Ray> rays, std::span<std::uint32_t> triangles) const {
+    for (std::size_t i = 0; i < rays.size(); ++i) triangles[i] = scene_->occluder(rays[i]);
+  }
 
  private:
   const EmbreeScene* scene_;
 };
 
+/// An engine whose any-hit queries can also name the triangle that blocked each ray.
+template <class E>
+concept OccluderEngine = RayEngine<E> && requires(const E& e, std::span<const Ray> rays, std::span<std::uint32_t> tris) {
+  e.occluders(rays, tris);
+};
+
 static_assert(RayEngine<KdTreeEngine> && RayEngine<EmbreeEngine>);
+static_assert(OccluderEngine<KdTreeEngine> && OccluderEngine<EmbreeEngine>);
 
 }  // namespace lvbrt

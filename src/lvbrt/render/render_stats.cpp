@@ -11,6 +11,7 @@ LightStats& LightStats::operator+=(const LightStats& o) {
   occluded += o.occluded;
   decided_lit += o.decided_lit;
   decided_occluded += o.decided_occluded;
+  cache_hits += o.cache_hits;
   return *this;
 }
 

@@ -7,8 +7,8 @@
 
 namespace lvbrt {
 
-/// Shadow work for one light. tests = facing_away + decided_lit + decided_occluded + traced:
-/// the paper's convention counts `tests` (one per hit per light), ray counts use `traced`.
+/// Shadow work for one light. tests = facing_away + decided_lit + decided_occluded + cache_hits
+/// + traced: the paper's convention counts `tests` (one per hit per light), ray counts use `traced`.
 struct LightStats {
   std::uint64_t tests = 0;             ///< hits considered for this light
   std::uint64_t facing_away = 0;       ///< light behind the surface: no ray, no light
@@ -16,6 +16,7 @@ struct LightStats {
   std::uint64_t occluded = 0;          ///< ... of which found blocked
   std::uint64_t decided_lit = 0;       ///< answered lit by the shadow policy without a ray
   std::uint64_t decided_occluded = 0;  ///< answered occluded by the shadow policy without a ray
+  std::uint64_t cache_hits = 0;        ///< to be traced, answered occluded by a cached occluder (shadow_cache.h)
 
   LightStats& operator+=(const LightStats& o);
 };

@@ -28,4 +28,14 @@ RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderO
   return render_whitted(scene, EmbreeEngine(embree), options, classes, progress);
 }
 
+RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
+                    const ShadowCachePolicy& cache, const RenderProgress& progress) {
+  return render_whitted(scene, KdTreeEngine(tree), options, cache, progress);
+}
+
+RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
+                    const ShadowCachePolicy& cache, const RenderProgress& progress) {
+  return render_whitted(scene, EmbreeEngine(embree), options, cache, progress);
+}
+
 }  // namespace lvbrt

@@ -7,6 +7,7 @@
 #include "lvbrt/render/class_shadow_policy.h"
 #include "lvbrt/render/lvb_shadow_policy.h"
 #include "lvbrt/render/render_options.h"
+#include "lvbrt/render/shadow_cache.h"
 #include "lvbrt/render/whitted.h"
 #include "lvbrt/scene/scene.h"
 
@@ -29,5 +30,11 @@ RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions&
                     const ClassShadowPolicy& classes, const RenderProgress& progress = {});
 RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
                     const ClassShadowPolicy& classes, const RenderProgress& progress = {});
+
+/// The shadow cache (alone, or after the classes: ShadowCachePolicy's `classes`), on either engine.
+RenderResult render(const Scene& scene, const KdTree& tree, const RenderOptions& options,
+                    const ShadowCachePolicy& cache, const RenderProgress& progress = {});
+RenderResult render(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options,
+                    const ShadowCachePolicy& cache, const RenderProgress& progress = {});
 
 }  // namespace lvbrt

@@ -6,6 +6,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <span>
 
 #include "lvbrt/geometry/ray.h"
 #include "lvbrt/geometry/vec.h"
@@ -42,5 +43,37 @@ struct TraceAllShadows {
 };
 
 static_assert(ShadowPolicy<TraceAllShadows>);
+
+/// Answers of a batch of traced shadow rays (one byte per ray): clear, blocked (found by the
+/// engine), or blocked by an occluder the policy had cached (no traversal).
+inline constexpr std::uint8_t kShadowClear = 0, kShadowBlocked = 1, kShadowCached = 2;
+
+/// A policy that also answers the rays it left to be traced (the shadow cache,
+/// shadow_cache.h): trace() fills `answers` for one batch of shadow rays (with their lights),
+/// using the engine for what it cannot answer; begin_tile() starts a tile (or a benchmark
+/// chunk) of work on the calling thread. Both run on all threads at once, each on its own state.
+template <class P, class E>
+concept TracesShadowRays = requires(const P& p, const E& e, std::span<const Ray> rays,
+                                    std::span<const std::uint32_t> lights, std::span<std::uint8_t> answers) {
+  p.begin_tile();
+  p.trace(e, rays, lights, answers);
+};
+
+/// Starts a tile: the policy's begin_tile() where it has one.
+template <class P>
+void begin_shadow_tile(const P& policy) {
+  if constexpr (requires { policy.begin_tile(); }) policy.begin_tile();
+}
+
+/// Answers a batch of shadow rays (a tile's, or a benchmark chunk's): through the policy when
+/// it traces them itself, else with one batch call of the engine.
+template <class E, class P>
+void trace_shadow_batch(const E& engine, const P& policy, std::span<const Ray> rays,
+                        std::span<const std::uint32_t> lights, std::span<std::uint8_t> answers) {
+  if constexpr (TracesShadowRays<P, E>)
+    policy.trace(engine, rays, lights, answers);
+  else
+    engine.occluded(rays, answers);
+}
 
 }  // namespace lvbrt

@@ -70,7 +70,8 @@ struct TileScratch {
   std::vector<Rgb> accum;
   std::vector<LightTestTally> map;    // per tile pixel, when the light-test map is on
   std::vector<Ray> rays;              // one bounce's rays, or the shadow rays to trace, as a batch
-  std::vector<std::uint8_t> blocked;  // the shadow batch's answers
+  std::vector<std::uint32_t> lights;  // the shadow batch's lights
+  std::vector<std::uint8_t> blocked;  // the shadow batch's answers (kShadowClear, ...)
 };
 
 inline double since(std::chrono::steady_clock::time_point& last) {
@@ -95,6 +96,7 @@ class WhittedTracer {
                    std::span<LightTestTally> light_map, whitted_detail::TileScratch& s) const {
     using namespace whitted_detail;
     auto clock = std::chrono::steady_clock::now();
+    begin_shadow_tile(policy_);
     const int w = x1 - x0;
     s.accum.assign(static_cast<std::size_t>(w) * (y1 - y0), Rgb{});
     s.map.assign(light_map.empty() ? 0 : s.accum.size(), LightTestTally{});
@@ -115,19 +117,25 @@ class WhittedTracer {
       stats.times.shading += since(clock);
 
       // One batch call for the tile's shadow rays (the kd-tree groups coherent ones into
-      // packets); every answer equals the single-ray call's, so the image does not change.
+      // packets; a policy with a cache answers some itself); every answer equals the
+      // single-ray call's, so the image does not change.
       s.rays.clear();
+      s.lights.clear();
       for (const ShadowJob& job : s.shadows)
-        if (job.trace) s.rays.push_back(job.ray);
+        if (job.trace) s.rays.push_back(job.ray), s.lights.push_back(job.light);
       s.blocked.resize(s.rays.size());
-      engine_.occluded(std::span<const Ray>(s.rays), std::span<std::uint8_t>(s.blocked));
+      trace_shadow_batch(engine_, policy_, std::span<const Ray>(s.rays), std::span<const std::uint32_t>(s.lights),
+                         std::span<std::uint8_t>(s.blocked));
       std::size_t traced = 0;
       for (const ShadowJob& job : s.shadows) {
-        const bool blocked = job.trace && s.blocked[traced++] != 0;
-        if (blocked)
-          ++stats.lights[job.light].occluded;
-        else
+        const std::uint8_t answer = job.trace ? s.blocked[traced++] : kShadowClear;
+        LightStats& ls = stats.lights[job.light];
+        if (job.trace) ++(answer == kShadowCached ? ls.cache_hits : ls.traced);
+        const bool blocked = answer != kShadowClear;
+        if (!blocked)
           s.accum[job.pixel] += job.contribution;
+        else if (answer == kShadowBlocked)
+          ++ls.occluded;
         if (job.mapped) tally(job, blocked, s.map[job.pixel]);
       }
       stats.times.shadow += since(clock);
@@ -205,8 +213,7 @@ class WhittedTracer {
       Ray shadow = test.ray;
       const ShadowQuery query{sp.position, ng, hit.triangle, hit.u, hit.v, hit.leaf, li, depth};
       switch (policy_.decide(query, shadow)) {
-        case ShadowDecision::kTrace:
-          ++ls.traced;
+        case ShadowDecision::kTrace:  // counted once answered (traced, or a cache hit)
           s.shadows.push_back({shadow, c, r.pixel, li, true, mapped});
           break;
         case ShadowDecision::kLit:
