@@ -13,7 +13,6 @@
 #include <functional>
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -46,18 +45,21 @@ struct BenchLvbArgs {
   int repeats = 3;
   int classes_depth = ClassOptions{}.max_depth;
   int cache_grid = ShadowCacheOptions{}.grid;
+  int cache_batch = ShadowCacheOptions{}.batch;
   bool no_classes = false;
   bool json = false;
 };
 
-/// One timed way of answering the shadow tests.
-struct PassTime {
-  PassTime(std::string n, std::size_t r, double s) : name(std::move(n)), rays(r), seconds(s) {}
+/// One timed way of answering the shadow tests: run() answers every test once, into answers.
+struct Pass {
   std::string name;
   std::size_t rays = 0;  ///< full shadow rays traced
-  double seconds = 0;    ///< best of the repeats
-  std::optional<std::uint64_t> cache_hits;  ///< shadow cache passes: tests answered by a cached occluder
-  std::size_t differences = 0;  ///< shadow cache passes: answers other than the kd-tree's full rays
+  std::function<void()> run;
+  std::vector<std::uint8_t> answers;  ///< 1: blocked
+  double seconds = 1e300;             ///< best of the repeats
+  const ShadowCachePolicy* cache = nullptr;  ///< shadow cache passes: the policy, for its hits
+  std::uint64_t cache_hits = 0;              ///< ... per repeat
+  std::size_t differences = 0;               ///< ... answers other than the kd-tree's full rays
 };
 
 // About the shadow tests of one 16x16 tile with a few lights.
@@ -71,23 +73,24 @@ struct ChunkScratch {
   std::vector<std::uint32_t> slots;  // test index (in the chunk) of each gathered ray
 };
 
-// Best wall time over `repeats` of answering tests [0, n) chunk by chunk (fixed chunks of
-// kChunk, taken in parallel), each chunk as a tile of the renderer: `decide(i, ray)` answers
-// test i as a shadow policy does (kTrace: trace `ray`); the rays to trace go to `engine` in
-// one batch per chunk, through `tracer` where it traces them itself (the shadow cache, which
-// starts each chunk empty, as each tile). `answers` gets 1 for blocked.
+// A pass that answers the tests chunk by chunk (fixed chunks of kChunk, taken in parallel),
+// each chunk as a tile of the renderer: `decide(i, ray)` answers test i as a shadow policy
+// does (kTrace: trace `ray`); the rays to trace go to `engine` in one batch per chunk, through
+// `tracer` where it traces them itself (the shadow cache, which starts each chunk empty, as
+// each tile). Everything it refers to must outlive it.
 template <class Engine, class Decide, class Tracer = TraceAllShadows>
-double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::vector<std::uint8_t>& answers,
-                         const std::function<void()>& step, Decide&& decide, const std::vector<ShadowTest>& tests,
-                         const Tracer& tracer = {}) {
-  answers.assign(n, 0);
-  tbb::enumerable_thread_specific<ChunkScratch> scratch;
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  double best = 1e300;
-  for (int r = 0; r < repeats; ++r) {
-    Stopwatch clock;
+Pass make_pass(std::string name, std::size_t rays, const std::vector<ShadowTest>& tests, const Engine& engine,
+               Decide decide, const Tracer& tracer = {}) {
+  Pass p;
+  p.name = std::move(name);
+  p.rays = rays;
+  p.answers.assign(tests.size(), 0);
+  auto scratch = std::make_shared<tbb::enumerable_thread_specific<ChunkScratch>>();
+  // The Pass is moved into its list; its answers' buffer is not.
+  p.run = [&tests, &engine, &tracer, decide, scratch, out = p.answers.data()] {
+    const std::size_t n = tests.size(), chunks = (n + kChunk - 1) / kChunk;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks), [&](const tbb::blocked_range<std::size_t>& range) {
-      ChunkScratch& s = scratch.local();
+      ChunkScratch& s = scratch->local();
       for (std::size_t c = range.begin(); c < range.end(); ++c) {
         const std::size_t begin = c * kChunk, end = std::min(n, begin + kChunk);
         begin_shadow_tile(tracer);
@@ -102,19 +105,33 @@ double best_pass_seconds(int repeats, std::size_t n, const Engine& engine, std::
             s.lights.push_back(tests[i].query.light);
             s.slots.push_back(static_cast<std::uint32_t>(i - begin));
           } else {
-            answers[i] = d == ShadowDecision::kOccluded ? 1 : 0;
+            out[i] = d == ShadowDecision::kOccluded ? 1 : 0;
           }
         }
         s.blocked.resize(s.rays.size());
         trace_shadow_batch(engine, tracer, std::span<const Ray>(s.rays), std::span<const std::uint32_t>(s.lights),
                            std::span<std::uint8_t>(s.blocked));
-        for (std::size_t j = 0; j < s.slots.size(); ++j) answers[begin + s.slots[j]] = s.blocked[j] != kShadowClear;
+        for (std::size_t j = 0; j < s.slots.size(); ++j) out[begin + s.slots[j]] = s.blocked[j] != kShadowClear;
       }
     });
-    best = std::min(best, clock.seconds());
-    step();
-  }
-  return best;
+  };
+  return p;
+}
+
+// Runs every pass `repeats` times, round-robin (pass 1, 2, ..., then again), so that a load
+// that changes during the benchmark (the machine is shared) reaches every pass alike; keeps
+// each pass's best time.
+void time_passes(std::vector<Pass>& passes, int repeats, Progress& progress) {
+  std::uint64_t done = 0;
+  const std::uint64_t steps = passes.size() * static_cast<std::uint64_t>(repeats);
+  for (int r = 0; r < repeats; ++r)
+    for (Pass& p : passes) {
+      Stopwatch clock;
+      p.run();
+      p.seconds = std::min(p.seconds, clock.seconds());
+      progress.update(++done, steps);
+    }
+  progress.finish();
 }
 
 std::size_t count_differences(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
@@ -169,69 +186,67 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     ray = tests[i].ray;
     return bits.table.bit(tests[i].query.leaf, tests[i].query.light) ? ShadowDecision::kTrace : ShadowDecision::kLit;
   };
-  Progress progress("bench lvb");
-  std::uint64_t done = 0;
-  const std::uint64_t steps = (args.no_classes ? 7 : 11) * static_cast<std::uint64_t>(args.repeats);
-  const std::function<void()> step = [&] { progress.update(++done, steps); };
-  std::vector<PassTime> passes;
-  std::vector<std::uint8_t> off, paper, exact, scratch;
-  passes.push_back({"kd-tree, LVB off", n, best_pass_seconds(args.repeats, n, kd, off, step, trace_all, tests)});
-  const auto with_policy = [&](LvbMode mode, std::vector<std::uint8_t>& answers) {
-    const LvbShadowPolicy policy(tree, bits.table, mode, /*verify=*/false);
-    return best_pass_seconds(
-        args.repeats, n, kd, answers, step,
-        [&](std::size_t i, Ray& ray) {
-          ray = tests[i].ray;
-          return policy.decide(tests[i].query, ray);
-        },
-        tests);
+  const auto by_policy = [&](const auto& policy) {
+    return [&tests, &policy](std::size_t i, Ray& ray) {
+      ray = tests[i].ray;
+      return policy.decide(tests[i].query, ray);
+    };
   };
-  passes.push_back({"kd-tree, LVB paper", bit_one, with_policy(LvbMode::kPaper, paper)});
-  passes.push_back({"kd-tree, LVB exact", bit_one, with_policy(LvbMode::kExact, exact)});
-  passes.push_back({"Embree, all rays", n, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_all, tests)});
-  const std::size_t embree_differences = count_differences(off, scratch);
-  passes.push_back({"Embree, bit-1 rays", bit_one, best_pass_seconds(args.repeats, n, embree_engine, scratch, step, trace_bit_one, tests)});
-  std::vector<std::uint8_t> by_class_kd, by_class_embree;
-  if (!args.no_classes) {
-    passes.push_back({"kd-tree, classes", class_traced, best_pass_seconds(args.repeats, n, kd, by_class_kd, step, by_classes, tests)});
-    passes.push_back({"Embree, classes", class_traced,
-                      best_pass_seconds(args.repeats, n, embree_engine, by_class_embree, step, by_classes, tests)});
-    if (count_differences(off, by_class_kd) != 0)
-      throw std::runtime_error("bench lvb: the visibility classes disagreed with the full shadow rays (a bug)");
-  }
-  // The shadow cache, alone and after the classes, on both engines: a fresh policy per pass;
+  const LvbShadowPolicy paper_policy(tree, bits.table, LvbMode::kPaper, /*verify=*/false);
+  const LvbShadowPolicy exact_policy(tree, bits.table, LvbMode::kExact, /*verify=*/false);
+  // The shadow cache, alone and after the classes, on both engines: one policy per pass;
   // every chunk starts with an empty cache, so each repeat has the same hits.
   ShadowCacheOptions cache_options;
   cache_options.grid = args.cache_grid;
-  const auto with_cache = [&](const char* name, const auto& engine, const ClassShadowPolicy* by) {
-    const ShadowCachePolicy policy(triangles, scene.lights.size(), cache_options, by);
-    std::vector<std::uint8_t> answers;
-    PassTime p{name, 0, best_pass_seconds(
-                            args.repeats, n, engine, answers, step,
-                            [&](std::size_t i, Ray& ray) {
-                              ray = tests[i].ray;
-                              return policy.decide(tests[i].query, ray);
-                            },
-                            tests, policy)};
-    std::uint64_t hits = 0;
-    for (const CacheLightCounts& c : policy.counts()) hits += c.hits;
-    p.cache_hits = hits / static_cast<std::uint64_t>(args.repeats);
-    p.rays = (by ? class_traced : n) - *p.cache_hits;
-    p.differences = count_differences(off, answers);
-    // The kd-tree is exact, and so is a cache hit: its answers must be the full rays'.
-    if (std::string(name).starts_with("kd-tree") && p.differences != 0)
-      throw std::runtime_error("bench lvb: " + p.name + " disagreed with the full shadow rays (a bug)");
-    passes.push_back(p);
-  };
-  with_cache("kd-tree, cache", kd, nullptr);
-  with_cache("Embree, cache", embree_engine, nullptr);
+  cache_options.batch = args.cache_batch;
+  const ShadowCachePolicy cache_kd(triangles, scene.lights.size(), cache_options);
+  const ShadowCachePolicy cache_embree(triangles, scene.lights.size(), cache_options);
+  const ShadowCachePolicy classes_cache_kd(triangles, scene.lights.size(), cache_options, &class_policy);
+  const ShadowCachePolicy classes_cache_embree(triangles, scene.lights.size(), cache_options, &class_policy);
+
+  std::vector<Pass> passes;
+  passes.push_back(make_pass("kd-tree, LVB off", n, tests, kd, trace_all));
+  passes.push_back(make_pass("kd-tree, LVB paper", bit_one, tests, kd, by_policy(paper_policy)));
+  passes.push_back(make_pass("kd-tree, LVB exact", bit_one, tests, kd, by_policy(exact_policy)));
+  passes.push_back(make_pass("Embree, all rays", n, tests, embree_engine, trace_all));
+  passes.push_back(make_pass("Embree, bit-1 rays", bit_one, tests, embree_engine, trace_bit_one));
   if (!args.no_classes) {
-    with_cache("kd-tree, classes+cache", kd, &class_policy);
-    with_cache("Embree, classes+cache", embree_engine, &class_policy);
+    passes.push_back(make_pass("kd-tree, classes", class_traced, tests, kd, by_classes));
+    passes.push_back(make_pass("Embree, classes", class_traced, tests, embree_engine, by_classes));
   }
-  progress.finish();
-  const std::size_t exact_wrong = count_differences(off, exact), paper_wrong = count_differences(off, paper);
-  if (exact_wrong != 0) throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
+  const auto with_cache = [&](const char* name, const auto& engine, const ShadowCachePolicy& policy, std::size_t left) {
+    passes.push_back(make_pass(name, left, tests, engine, by_policy(policy), policy));
+    passes.back().cache = &policy;
+  };
+  with_cache("kd-tree, cache", kd, cache_kd, n);
+  with_cache("Embree, cache", embree_engine, cache_embree, n);
+  if (!args.no_classes) {
+    with_cache("kd-tree, classes+cache", kd, classes_cache_kd, class_traced);
+    with_cache("Embree, classes+cache", embree_engine, classes_cache_embree, class_traced);
+  }
+  Progress progress("bench lvb");
+  time_passes(passes, args.repeats, progress);
+
+  const std::vector<std::uint8_t>& off = passes[0].answers;
+  const std::size_t paper_wrong = count_differences(off, passes[1].answers);
+  if (count_differences(off, passes[2].answers) != 0)
+    throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
+  const std::size_t embree_differences = count_differences(off, passes[3].answers);
+  if (!args.no_classes && count_differences(off, passes[5].answers) != 0)
+    throw std::runtime_error("bench lvb: the visibility classes disagreed with the full shadow rays (a bug)");
+  std::size_t occluded = 0;
+  for (const std::uint8_t a : off) occluded += a;
+  for (Pass& p : passes) {
+    if (!p.cache) continue;
+    std::uint64_t hits = 0;
+    for (const CacheLightCounts& c : p.cache->counts()) hits += c.hits;
+    p.cache_hits = hits / static_cast<std::uint64_t>(args.repeats);
+    p.rays -= p.cache_hits;
+    p.differences = count_differences(off, p.answers);
+    // The kd-tree is exact, and so is a cache hit: its answers must be the full rays'.
+    if (p.name.starts_with("kd-tree") && p.differences != 0)
+      throw std::runtime_error("bench lvb: " + p.name + " disagreed with the full shadow rays (a bug)");
+  }
 
   const double base = passes[0].seconds, peer = passes[3].seconds;
   const double culled = n ? 1.0 - double(bit_one) / double(n) : 0.0;
@@ -240,7 +255,8 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     j.update({{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
               {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
               {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
-              {"embree_disagreements", embree_differences}, {"repeats", args.repeats}, {"host", host_json()},
+              {"embree_disagreements", embree_differences}, {"occluded_share", n ? double(occluded) / double(n) : 0.0},
+              {"repeats", args.repeats}, {"host", host_json()},
               {"classes", args.no_classes ? nlohmann::json(nullptr)
                                           : nlohmann::json{{"depth", args.classes_depth},
                                                            {"preprocess_seconds", classes.seconds},
@@ -248,13 +264,13 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
                                                            {"decided_share", n ? 1.0 - double(class_traced) / double(n) : 0.0}}}});
     j["cache"] = {{"grid", cache_options.grid}, {"cells_per_light", ShadowCache::cells_for(cache_options.grid)},
                   {"batch", cache_options.batch}};
-    for (const PassTime& p : passes) {
+    for (const Pass& p : passes) {
       nlohmann::json row = {{"name", p.name}, {"rays_traced", p.rays}, {"seconds", p.seconds},
                             {"speedup_over_lvb_off", p.seconds > 0 ? base / p.seconds : 0.0},
                             {"speedup_over_embree_all", p.seconds > 0 ? peer / p.seconds : 0.0}};
-      if (p.cache_hits) {
-        row["cache_hits"] = *p.cache_hits;
-        row["cache_hit_share"] = p.rays + *p.cache_hits ? double(*p.cache_hits) / double(p.rays + *p.cache_hits) : 0.0;
+      if (p.cache) {
+        row["cache_hits"] = p.cache_hits;
+        row["cache_hit_share"] = p.rays + p.cache_hits ? double(p.cache_hits) / double(p.rays + p.cache_hits) : 0.0;
         row["answers_differing_from_lvb_off"] = p.differences;
       }
       j["passes"].push_back(row);
@@ -272,18 +288,19 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     std::printf("The visibility classes (depth %d, %.3f s, %s) decide %.2f%% of the tests without a ray, all as the full rays do\n",
               args.classes_depth, classes.seconds, memory_text(classes.table.memory_bytes()).c_str(),
               n ? 100.0 * (1.0 - double(class_traced) / double(n)) : 0.0);
-  std::printf("The shadow cache (grid %d: %u cells per light, batches of %d rays) answers a test left to a ray when its "
-              "cell's last occluder blocks it; every cache hit is exact\n",
-              cache_options.grid, ShadowCache::cells_for(cache_options.grid), cache_options.batch);
+  std::printf("The shadow cache (grid %d: %u cells per light, batches of up to %d rays) answers a test left to a ray when "
+              "its cell's last occluder blocks it, exactly; %.2f%% of the tests are occluded\n",
+              cache_options.grid, ShadowCache::cells_for(cache_options.grid), cache_options.batch,
+              n ? 100.0 * double(occluded) / double(n) : 0.0);
   std::printf("%-24s %12s %10s %10s %12s %11s\n", "", "full rays", "time", "vs off", "vs Embree", "cache hits");
-  for (const PassTime& p : passes) {
+  for (const Pass& p : passes) {
     std::printf("%-24s %12zu %8.3f s %9.2fx %11.2fx", p.name.c_str(), p.rays, p.seconds, base / p.seconds, peer / p.seconds);
-    if (p.cache_hits)
-      std::printf(" %10.2f%%", p.rays + *p.cache_hits ? 100.0 * double(*p.cache_hits) / double(p.rays + *p.cache_hits) : 0.0);
+    if (p.cache)
+      std::printf(" %10.2f%%", p.rays + p.cache_hits ? 100.0 * double(p.cache_hits) / double(p.rays + p.cache_hits) : 0.0);
     std::printf("\n");
   }
   std::printf("cache hits: share of the tests left to a ray (by the classes, or all) answered by the cache\n");
-  std::printf("vs X = X's time / this time (> 1: faster); best of %d runs each\n", args.repeats);
+  std::printf("vs X = X's time / this time (> 1: faster); best of %d runs each, the passes taking turns\n", args.repeats);
 }
 
 }  // namespace
@@ -303,6 +320,9 @@ void register_bench_lvb(CLI::App& bench) {
   cmd->add_option("--cache-grid", args->cache_grid,
                   "Shadow cache passes: cells per cube-face edge of each light's direction grid (0: the last occluder only)")
       ->check(CLI::Range(0, kMaxShadowCacheGrid))->capture_default_str();
+  cmd->add_option("--cache-batch", args->cache_batch,
+                  "Shadow cache passes: the most rays per engine call (each chunk starts at one and doubles)")
+      ->check(CLI::Range(1, 1024))->capture_default_str();
   cmd->add_flag("--no-classes", args->no_classes, "Leave out the visibility classes' passes (their preprocess is slow where lights are far)");
   cmd->add_option("--repeats", args->repeats, "Runs per measurement; the best is reported")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_flag("--json", args->json, "Print JSON on stdout");
