@@ -129,8 +129,10 @@ TEST(ShadowCache, RandomScenesAnswerAsTheFullRays) {
 // A floor of many small triangles under one big roof, the light above the roof: every floor
 // ray is blocked by the same triangle, so most tests after the first few of a tile hit.
 Scene roof_scene() {
-  Scene s;
-  s.source = "roof";
+  std::mt19937_64 rng(1);
+  Scene s = testing::random_scene(rng);  // for its material, ambient and lens; new geometry, light and view
+  s.positions.clear();
+  s.triangles.clear();
   const auto add = [&](Vec3f a, Vec3f b, Vec3f c) {
     Triangle t;
     for (int k = 0; k < 3; ++k) t.v[k] = static_cast<std::uint32_t>(s.positions.size() + k);
@@ -144,15 +146,12 @@ Scene roof_scene() {
       add(p + Vec3f{0.25f, 0, 0}, p + Vec3f{0.25f, 0, 0.25f}, p + Vec3f{0, 0, 0.25f});
     }
   add({-6, 1, -6}, {6, 1, -6}, {0, 1, 8});  // the roof, above the whole floor
-  s.materials = {Material{}};
   s.meshes = {MeshInfo{0, kNoIndex, 0, static_cast<std::uint32_t>(s.triangles.size()), FileLoc{"roof", 0}}};
-  s.lights.push_back({Vec3d{0.3, 3, 0.2}, Rgb{1, 1, 1}, ""});
+  s.lights = {{Vec3d{0.3, 3, 0.2}, Rgb{1, 1, 1}, ""}};
   s.camera.from = {0, 0.5, 2};  // under the roof, looking down at the floor
   s.camera.at = {0, 0, 0};
   s.camera.width = 64;
   s.camera.height = 48;
-  s.camera.fov_y_deg = 60;
-  s.ambient = Rgb{0.1f, 0.1f, 0.1f};
   return s;
 }
 

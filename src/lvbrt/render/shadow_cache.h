@@ -35,7 +35,9 @@ struct ShadowCacheOptions {
   /// batches before it (in the same tile) and are traced together (packets form within a
   /// batch). Each tile starts with a batch of one ray, and each batch doubles the next, so
   /// an empty cache fills after a few rays rather than after a whole batch of misses.
-  int batch = 64;
+  /// 1024 (a tile's worth) measured best: smaller batches find a few more hits but cost the
+  /// kd-tree its packets (docs/BENCHMARKS.md, "Shadow cache").
+  int batch = 1024;
 };
 
 inline constexpr int kMaxShadowCacheGrid = 64;
