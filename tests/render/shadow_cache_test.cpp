@@ -109,7 +109,7 @@ TEST(ShadowCache, RandomScenesAnswerAsTheFullRays) {
   for (int i = 0; i < kRandomScenes; ++i) {
     const Scene scene = testing::random_scene(rng);
     const int grid = i % 3 == 0 ? 0 : 8;
-    const bool embree = i % 4 == 1, with_classes = i % 2 == 1;
+    const bool embree = i % 4 >= 2, with_classes = i % 2 == 1;
     SCOPED_TRACE("scene " + std::to_string(i) + (embree ? " embree" : " kdtree") + (with_classes ? " classes+cache" : " cache") +
                  " grid " + std::to_string(grid));
     const CacheOutcome o = render_with_cache(scene, grid, with_classes, embree, i % 3);

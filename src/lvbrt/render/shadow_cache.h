@@ -29,8 +29,11 @@ namespace lvbrt {
 
 struct ShadowCacheOptions {
   /// Cells per edge of each cube face of a light's directional grid (6 x grid^2 cells per
-  /// light); 0: one cell per light, the last occluder found for that light.
-  int grid = 8;
+  /// light); 0: one cell per light, the last occluder found for that light. 0 measured best:
+  /// a tile's rays to one light span a small cone, and with the cache cleared per tile a grid
+  /// finds no more hits (kitchen_paper 14.07% at 0 and at 8, 13.17% at 32) and costs its
+  /// cell lookups (docs/BENCHMARKS.md, "Shadow cache").
+  int grid = 0;
   /// The most rays answered per engine call: a batch's rays see the occluders found by the
   /// batches before it (in the same tile) and are traced together (packets form within a
   /// batch). Each tile starts with a batch of one ray, and each batch doubles the next, so
