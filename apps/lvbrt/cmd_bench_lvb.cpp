@@ -288,9 +288,9 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     std::printf("The visibility classes (depth %d, %.3f s, %s) decide %.2f%% of the tests without a ray, all as the full rays do\n",
               args.classes_depth, classes.seconds, memory_text(classes.table.memory_bytes()).c_str(),
               n ? 100.0 * (1.0 - double(class_traced) / double(n)) : 0.0);
-  std::printf("The shadow cache (grid %d: %u cells per light, batches of up to %d rays) answers a test left to a ray when "
+  std::printf("The shadow cache (grid %d: %s per light, batches of up to %d rays) answers a test left to a ray when "
               "its cell's last occluder blocks it, exactly; %.2f%% of the tests are occluded\n",
-              cache_options.grid, ShadowCache::cells_for(cache_options.grid), cache_options.batch,
+              cache_options.grid, count_of(ShadowCache::cells_for(cache_options.grid), "cell").c_str(), cache_options.batch,
               n ? 100.0 * double(occluded) / double(n) : 0.0);
   std::printf("%-24s %12s %10s %10s %12s %11s\n", "", "full rays", "time", "vs off", "vs Embree", "cache hits");
   for (const Pass& p : passes) {

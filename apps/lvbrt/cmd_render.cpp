@@ -418,9 +418,10 @@ std::string cache_summary(const CacheRun& c, const RenderStats& s) {
   for (const ClassLightCounts& k : c.class_counts) wrong += k.wrong_lit + k.wrong_shadowed;
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "Shadow cache (grid %d, %u cells per light): %s of %s tests left to a ray (%.2f%%) answered by a "
+                "Shadow cache (grid %d, %s per light): %s of %s tests left to a ray (%.2f%%) answered by a "
                 "cached occluder without tracing; ",
-                c.options.grid, ShadowCache::cells_for(c.options.grid), grouped(hits).c_str(), grouped(probed).c_str(),
+                c.options.grid, count_of(ShadowCache::cells_for(c.options.grid), "cell").c_str(), grouped(hits).c_str(),
+                grouped(probed).c_str(),
                 probed ? 100.0 * double(hits) / double(probed) : 0.0);
   return buf + culling_tail(c.verified, wrong, "every cache hit and decided test traced to check", s, c.baseline,
                             c.identical_to_baseline, "culling");
