@@ -329,10 +329,13 @@ TEST(RenderOptions, OptionsThatWouldDoNothingAreRefused) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"--lvb-verify", "--lvb-verify: only with --lvb paper, exact or classes"},
-      {"--lvb-baseline", "--lvb-baseline: only with --lvb paper, exact or classes"},
+      {"--lvb-verify", "--lvb-verify: only with --lvb paper, exact, classes, cache or classes+cache"},
+      {"--lvb-baseline", "--lvb-baseline: only with --lvb paper, exact, classes, cache or classes+cache"},
       {"--lvb-bounds cell", "--lvb-bounds: only with --lvb paper or exact"},
-      {"--lvb-debug-light 0", "--lvb-debug-light: only with --lvb paper, exact or classes"},
+      {"--lvb-debug-light 0", "--lvb-debug-light: only with --lvb paper, exact, classes, cache or classes+cache"},
+      {"--cache-grid 4", "--cache-grid: only with --lvb cache or classes+cache"},
+      {"--lvb cache --lvb-bounds cell", "--lvb-bounds: not with --lvb cache (no leaf bits)"},
+      {"--lvb cache --engine embree --kd-preset paper", "--kd-preset: Embree builds its own BVH (--engine embree)"},
       {"--lvb paper --lvb-file x.lvb --kd-preset paper", "--kd-preset: the kd-tree comes from --lvb-file"},
       {"--lvb paper --lvb-file x.lvb --lvb-bounds cell", "--lvb-bounds: the bits' bounds come from --lvb-file"},
       {"--engine embree --kd-leaf-triangles 4", "--kd-leaf-triangles: Embree builds its own BVH (--engine embree)"},
