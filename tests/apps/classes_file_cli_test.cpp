@@ -114,11 +114,11 @@ TEST(ClassesFileCli, FilesForSomethingElseOrDamagedAreRefused) {
 TEST(ClassesFileCli, ClassesFileOnlyWithLvbClasses) {
   LVBRT_REQUIRE_CLI();
   const auto dir = fresh_folder("classes_file_modes");
-  for (const std::string mode : {"", " --lvb off", " --lvb paper", " --lvb exact"}) {
+  for (const std::string mode : {"", " --lvb off", " --lvb paper", " --lvb exact", " --lvb cache"}) {
     const CliRun r = run_lvbrt("render builtin:cornell" + kSmall + mode + " --classes-file x.classes -o " +
                                quoted_path(dir / "out.png"));
     EXPECT_EQ(r.status, 2) << mode;
-    EXPECT_EQ(r.err, "lvbrt: error: --classes-file: only with --lvb classes\n") << mode;
+    EXPECT_EQ(r.err, "lvbrt: error: --classes-file: only with --lvb classes or classes+cache\n") << mode;
   }
   EXPECT_TRUE(folder_names(dir).empty());
 }
