@@ -162,8 +162,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
   std::size_t bit_one = 0;  // the tests LVB still traces in full
   for (const ShadowTest& t : tests) bit_one += bits.table.bit(t.query.leaf, t.query.light) ? 1 : 0;
   const std::size_t n = tests.size();
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   ClassOptions class_options;
   class_options.max_depth = args.classes_depth;
   const ClassResult classes = args.no_classes ? ClassResult{} : compute_triangle_classes(tree, lights, class_options);

@@ -94,8 +94,7 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
   std::FILE* report = outputs.report();
   const LoadedScene loaded = load(args.scene);
   const Scene& scene = loaded.scene;
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
   // The root entries are stored whatever the budget; a budget below them would be exceeded.
   const double root_bytes = double(triangles.size()) * double(lights.size()) * sizeof(std::uint32_t);

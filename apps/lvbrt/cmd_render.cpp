@@ -577,8 +577,7 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
   ClassRun c;
   c.depth = args.classes_depth;
   c.verified = args.lvb_verify;
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   ClassOptions co;
   co.max_depth = args.classes_depth;
   ClassResult classes;

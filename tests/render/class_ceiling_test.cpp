@@ -15,12 +15,6 @@
 namespace lvbrt {
 namespace {
 
-std::vector<Vec3f> float_lights(const Scene& scene) {
-  std::vector<Vec3f> out;
-  for (const PointLight& l : scene.lights) out.push_back(Vec3f(l.position));
-  return out;
-}
-
 RenderOptions primary_only() {
   RenderOptions o;
   o.max_depth = 0;
@@ -35,7 +29,7 @@ TEST(ClassCeiling, TheClassesNeverDecideMoreThanTheCeiling) {
     const KdTree tree = KdTree::build(scene.triangle_vertices());
     ClassOptions options;
     options.max_depth = int(seed % 4);
-    const ClassResult classes = compute_triangle_classes(tree, float_lights(scene), options);
+    const ClassResult classes = compute_triangle_classes(tree, scene.light_positions_float(), options);
     const std::vector<ShadowTest> recorded = record_shadow_tests(scene, tree, primary_only());
     const std::vector<CeilingCounts> c = measure_class_ceiling(scene, tree, recorded, {options.max_depth, 6});
     std::vector<std::uint64_t> lit(scene.lights.size()), shadowed(scene.lights.size()), count(scene.lights.size());

@@ -15,8 +15,7 @@ TEST(ClassFileRender, LoadedClassesRenderLikeComputedOnes) {
   scene.camera.width = 48;
   scene.camera.height = 36;
   const KdTree tree = KdTree::build(scene.triangle_vertices());
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   ClassOptions options;
   options.max_depth = 2;
   const ClassResult computed = compute_triangle_classes(tree, lights, options);

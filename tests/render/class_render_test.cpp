@@ -27,16 +27,10 @@ struct Outcome {
   bool identical = false;
 };
 
-std::vector<Vec3f> float_lights(const Scene& scene) {
-  std::vector<Vec3f> out;
-  for (const PointLight& l : scene.lights) out.push_back(Vec3f(l.position));
-  return out;
-}
-
 Outcome render_with_classes(const Scene& scene, const ClassOptions& options, int max_depth, bool embree = false) {
   const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
   const KdTree tree = KdTree::build(triangles);
-  const ClassResult classes = compute_triangle_classes(tree, float_lights(scene), options);
+  const ClassResult classes = compute_triangle_classes(tree, scene.light_positions_float(), options);
   RenderOptions render_options;
   render_options.max_depth = max_depth;
   const ClassShadowPolicy policy(classes.table, &tree);
@@ -150,6 +144,34 @@ TEST(ClassRender, BuiltinScenesAreExact) {
     EXPECT_TRUE(o.identical) << spec;
     EXPECT_GT(o.decided, o.tests / 20) << spec << ": " << o.decided << " of " << o.tests;
     std::printf("%s: %llu of %llu tests decided\n", spec, (unsigned long long)o.decided, (unsigned long long)o.tests);
+  }
+}
+
+// The shared scenes at reduced resolution, reflections and refractions included: every
+// decided test traced again (0 wrong) and the image identical to culling off. Unoptimized
+// (the sanitizer build) only the bunny at depth 0: the others' preprocess takes minutes there.
+TEST(ClassRender, SharedScenesAreExact) {
+#ifdef NDEBUG
+  const std::vector<const char*> scenes = {"bart/kitchen/kitchen_paper.aff", "bart/robots/robots_paper.aff",
+                                           "stanford-bunny/bunny.aff"};
+  const int depth = 3, width = 160, height = 90;
+#else
+  const std::vector<const char*> scenes = {"stanford-bunny/bunny.aff"};
+  const int depth = 0, width = 32, height = 18;
+#endif
+  for (const char* rel : scenes) {
+    LVBRT_REQUIRE_SCENE(path, rel);
+    Diagnostics d;
+    Scene scene = snapshot(load_scene(path.string(), {}, d), 0);
+    scene.camera.width = width;
+    scene.camera.height = height;
+    ClassOptions options;
+    options.max_depth = depth;
+    const Outcome o = render_with_classes(scene, options, 2);
+    EXPECT_EQ(o.wrong, 0u) << rel;
+    EXPECT_TRUE(o.identical) << rel;
+    EXPECT_GT(o.decided, o.tests / 10) << rel << ": " << o.decided << " of " << o.tests;
+    std::printf("%s: %llu of %llu tests decided\n", rel, (unsigned long long)o.decided, (unsigned long long)o.tests);
   }
 }
 

@@ -31,12 +31,6 @@ struct CacheOutcome {
   RenderResult on;
 };
 
-std::vector<Vec3f> float_lights(const Scene& scene) {
-  std::vector<Vec3f> out;
-  for (const PointLight& l : scene.lights) out.push_back(Vec3f(l.position));
-  return out;
-}
-
 // Renders with the cache (after the classes when `with_classes`), verified by the kd-tree,
 // and without culling on the same engine.
 CacheOutcome render_with_cache(const Scene& scene, int grid, bool with_classes, bool embree, int max_depth = 1) {
@@ -44,7 +38,7 @@ CacheOutcome render_with_cache(const Scene& scene, int grid, bool with_classes, 
   const KdTree tree = KdTree::build(triangles);
   ClassOptions class_options;
   class_options.max_depth = 1;
-  const ClassResult classes = with_classes ? compute_triangle_classes(tree, float_lights(scene), class_options) : ClassResult{};
+  const ClassResult classes = with_classes ? compute_triangle_classes(tree, scene.light_positions_float(), class_options) : ClassResult{};
   const ClassShadowPolicy class_policy(classes.table, &tree);
   ShadowCacheOptions options;
   options.grid = grid;

@@ -35,7 +35,7 @@ Fixture make(int depth = 2) {
   const Scene scene = testing::random_scene(rng);
   Fixture f;
   f.tris = scene.triangle_vertices();
-  for (const PointLight& l : scene.lights) f.lights.push_back(Vec3f(l.position));
+  f.lights = scene.light_positions_float();
   f.tree = KdTree::build(f.tris);
   f.options.max_depth = depth;
   f.options.min_edge = 0.01;

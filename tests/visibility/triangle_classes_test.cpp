@@ -24,8 +24,7 @@ namespace {
 TEST(TriangleClasses, ProgressCountsEveryTriangleAndChangesNothing) {
   const Scene scene = snapshot(make_builtin_scene("cornell"), 0);
   const KdTree tree = KdTree::build(scene.triangle_vertices());
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   ClassOptions options;
   options.max_depth = 1;
   std::mutex mutex;
@@ -53,8 +52,7 @@ TEST(TriangleClasses, TheTableDoesNotDependOnTheThreadsAndStoresNoUniformBlocks)
   std::mt19937_64 rng(3);
   const Scene scene = testing::random_scene(rng);
   const KdTree tree = KdTree::build(scene.triangle_vertices());
-  std::vector<Vec3f> lights;
-  for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+  const std::vector<Vec3f> lights = scene.light_positions_float();
   ClassOptions options;
   options.max_depth = 3;
   const ClassResult many = compute_triangle_classes(tree, lights, options);
@@ -135,8 +133,7 @@ TEST(TriangleClasses, EqualABruteForceClassificationAgainstEveryTriangle) {
     std::mt19937_64 rng(seed);
     const Scene scene = testing::random_scene(rng);
     const KdTree tree = KdTree::build(scene.triangle_vertices());
-    std::vector<Vec3f> lights;
-    for (const PointLight& l : scene.lights) lights.push_back(Vec3f(l.position));
+    const std::vector<Vec3f> lights = scene.light_positions_float();
     ClassOptions options;
     options.max_depth = 2;
     const ClassResult r = compute_triangle_classes(tree, lights, options);

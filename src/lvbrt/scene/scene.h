@@ -70,6 +70,13 @@ struct Scene {
     for (const PointLight& l : lights) out.push_back(l.position);
     return out;
   }
+  /// Light positions rounded to float, as the renderer's shadow rays aim at them (what the
+  /// visibility classes and the shadow cache take).
+  std::vector<Vec3f> light_positions_float() const {
+    std::vector<Vec3f> out;
+    for (const PointLight& l : lights) out.push_back(Vec3f(l.position));
+    return out;
+  }
   /// The corners of every triangle, in triangle order (what acceleration structures take).
   std::vector<TriangleVertices> triangle_vertices() const;
 };
