@@ -2,6 +2,7 @@
 # Regenerates docs/RESULTS.md: the paper's Tables 3-5 on our scenes, for both LVB bound modes
 # and both kd-tree presets, beside the paper's numbers (lvb-method.md §4). The paper's kitchen
 # is kitchen_paper.aff (its 5 lights); the full BART kitchen.aff (6 lights) is an extra row.
+# The classes' section comes from docs/results/classes.json (scripts/classes-table.sh).
 # Table 6 (simulated frame times) comes from scripts/sim-table6.sh, which this script runs
 # first (about 10 minutes on 2 cores) unless --no-sim is given; then the last
 # docs/results/table6.json is used.
@@ -128,5 +129,9 @@ else:
       f"{100 * on['culled'] / max(on['tests'], 1):.2f}% |")
 print("\n".join(out))
 EOF
+# The classes' section (scripts/classes-table.sh writes its JSON) follows the paper's tables.
+if [ -f "$root/docs/results/classes.json" ]; then
+  { echo; python3 "$root/scripts/results_classes.py" "$root/docs/results/classes.json"; } >>"$tmp"
+fi
 mv -f "$tmp" "$root/docs/RESULTS.md"
 echo "paper-tables: wrote docs/RESULTS.md" >&2
