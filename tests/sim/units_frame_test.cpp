@@ -477,10 +477,13 @@ TEST(TniFrame, CullingCountsEqualTheRenderersAndLvbNeverTracesMore) {
   std::mt19937_64 rng(5);
   std::uint64_t culled_behind = 0;  // culled tests of lights behind the surface (a ray each in exact mode)
   for (const std::string& spec : specs) {
-    Prepared p = spec.starts_with("random") ? prepare(testing::random_scene(rng)) : prepare(spec);
-    TniConfig cfg = frame_config(kCullingWidth, kCullingHeight);
+    const bool soup = spec.starts_with("random");
+    Prepared p = soup ? prepare(testing::random_scene(rng)) : prepare(spec);
+    // The soups keep 40x24 everywhere (smaller frames of them cull nothing; they are cheap).
+    const std::uint32_t w = soup ? 40 : kCullingWidth, h = soup ? 24 : kCullingHeight;
+    TniConfig cfg = frame_config(w, h);
     cfg.frame.skip_backfacing_lights = true;  // the renderer traces no ray for a light behind the surface
-    p.scene.camera.width = kCullingWidth, p.scene.camera.height = kCullingHeight;
+    p.scene.camera.width = w, p.scene.camera.height = h;
     const FrameResult off = run(p, cfg, LvbMode::kOff, false);
     std::uint64_t culled_all = 0;
     for (LvbMode mode : {LvbMode::kPaper, LvbMode::kExact}) {
@@ -488,7 +491,6 @@ TEST(TniFrame, CullingCountsEqualTheRenderersAndLvbNeverTracesMore) {
       // The paper's convention (a ray for every light, behind the surface too) only for exact
       // mode, where every test is a ray: shadow + leaf-only rays = every test; on the random
       // soups, where culled tests behind the surface occur (and which are cheap under ASan).
-      const bool soup = spec.starts_with("random");
       for (bool skip : {true, false}) {
         if (!skip && (mode == LvbMode::kPaper || !soup)) continue;
         cfg.frame.skip_backfacing_lights = skip;
