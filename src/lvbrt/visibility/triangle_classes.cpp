@@ -110,7 +110,7 @@ class Classifier {
     if (s.lists.size() < std::size_t(options_.max_depth) + 1) s.lists.resize(options_.max_depth + 1);
     gather(*shaft, s, s.lists[0]);
     st.candidates += s.lists[0].size();
-    return classify_part(t, whole, light, *shaft, 0, s, out, st);
+    return classify_part(whole, *shaft, 0, s, out, st);
   }
 
  private:
@@ -163,8 +163,8 @@ class Classifier {
     }
   }
 
-  std::uint32_t classify_part(const TriangleVertices& t, const Corners& part, const Vec3f& light,
-                              const ShadowShaft& w, int depth, Scratch& s, Chunk& out, LightClassStats& st) {
+  std::uint32_t classify_part(const Corners& part, const ShadowShaft& w, int depth, Scratch& s, Chunk& out,
+                              LightClassStats& st) {
     // s.lists[depth] holds the candidates of the part's parent (or the gathered ones).
     std::vector<std::uint32_t>& mine = s.lists[depth];
     if (depth > 0 && hinted_blocker(w, s)) return leaf(ShadowClass::kShadowed, area(part), st);
@@ -201,7 +201,7 @@ class Classifier {
         continue;
       }
       s.lists[depth + 1].assign(mine.begin(), mine.end());
-      entries[k] = classify_part(t, parts[k], light, *sub, depth + 1, s, out, st);
+      entries[k] = classify_part(parts[k], *sub, depth + 1, s, out, st);
     }
     // Four parts of one class say no more than the whole part: drop the block (nothing was
     // appended after it, as none of the four split).
