@@ -73,7 +73,9 @@ TEST(BenchCli, LvbClassesPassesTraceWhatTheClassesLeave) {
 TEST(BenchCli, LvbCachePassesAnswerAsTheFullRays) {
   LVBRT_REQUIRE_CLI();
   const CliRun bench = lvbrt::testing::run_lvbrt(
-      "bench lvb builtin:cornell --width 48 --height 36 --repeats 2 --classes-depth 1 --cache-grid 4 --json");
+      // 96x72: the hits depend on which tests share a chunk (the recorded order is the tiles'
+      // as the threads took them) and on the build's tree; at 48x36 an unoptimized build saw 0-2.
+      "bench lvb builtin:cornell --width 96 --height 72 --repeats 2 --classes-depth 1 --cache-grid 4 --json");
   ASSERT_EQ(bench.status, 0) << bench.err;
   const nlohmann::json b = nlohmann::json::parse(bench.out);
   const nlohmann::json& p = b["passes"];
