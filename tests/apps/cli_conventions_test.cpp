@@ -238,7 +238,7 @@ TEST(CliDemo, TheReadmesFirstCommandRendersTheCityWithCullingCheckedAndTimed) {
   const std::size_t render = demo.find("render builtin:city");
   ASSERT_NE(render, std::string::npos);
   const std::string command = demo.substr(render, demo.find("\n", demo.find("--lvb", render)) - render);
-  for (const char* option : {"--lvb paper", "--lvb-verify", "--lvb-baseline"})
+  for (const char* option : {"--lvb classes", "--lvb-verify", "--lvb-baseline"})
     EXPECT_NE(command.find(option), std::string::npos) << option << " missing from: " << command;
 }
 
