@@ -69,6 +69,54 @@ TEST(Shaft, BoxesBetweenLightAndLeafAreFoundOthersAreNot) {
   EXPECT_TRUE(face.may_intersect(box({0, 0, 1}, {1, 1, 2})));
 }
 
+// The paper's "included in the frustum", read literally (--lvb-test naive and the other study
+// readings, docs/lvb.md "How the paper's test must be read"): only a corner of the box inside a
+// frustum or a vertex of the frustum inside the box makes a blocker.
+TEST(Shaft, NaiveTestNeedsACornerInsideOrAFrustumVertexInside) {
+  const Shaft face({0.5, 0.5, 5}, kUnit, 0);
+  using enum BlockerTest;
+  const auto blocks = [&](const Aabbd& b, BlockerTest t) { return face.candidate(b) && face.blocks(b, t); };
+  // A corner (0.4, 0.4, 2) inside the shaft: a blocker for both.
+  const Aabbd corner_in = box({0.4, 0.4, 2}, {2, 2, 2.1});
+  EXPECT_TRUE(blocks(corner_in, kNaive));
+  EXPECT_TRUE(blocks(corner_in, kConservative));
+  // A bar straddling the shaft: no corner inside, no frustum vertex inside, yet it cuts every
+  // ray from the leaf's middle to the light. Naive misses it; conservative does not.
+  const Aabbd bar = box({-4, 0.45, 2}, {5, 0.55, 2.1});
+  EXPECT_FALSE(blocks(bar, kNaive));
+  EXPECT_TRUE(blocks(bar, kConservative));
+  // A frustum vertex inside the box: the light, or a corner of the leaf's face.
+  EXPECT_TRUE(blocks(box({0, 0, 4}, {1, 1, 6}), kNaive));            // holds the light, no corner inside
+  EXPECT_TRUE(blocks(box({1, 1, 0.5}, {2, 2, 1.5}), kNaive));  // holds the face corner (1, 1, 1), no corner inside
+  // Beside the shaft, behind the leaf, beyond the light: no test blocks.
+  for (BlockerTest t : {kConservative, kNaive, kAllCorners, kCentre}) {
+    EXPECT_FALSE(blocks(box({2, 2, 1.5}, {3, 3, 1.6}), t)) << to_string(t);
+    EXPECT_FALSE(blocks(box({0, 0, -2}, {1, 1, -1}), t)) << to_string(t);
+    EXPECT_FALSE(blocks(box({0.4, 0.4, 6}, {0.6, 0.6, 7}), t)) << to_string(t);
+  }
+  // The other readings: wholly inside, or the centre inside.
+  const Aabbd small_in = box({0.45, 0.45, 2}, {0.55, 0.55, 2.1});
+  EXPECT_TRUE(blocks(small_in, kAllCorners));
+  EXPECT_TRUE(blocks(small_in, kCentre));
+  EXPECT_FALSE(blocks(corner_in, kAllCorners));
+  EXPECT_FALSE(blocks(corner_in, kCentre));                              // centre (1.2, 1.2, 2.05) outside
+  EXPECT_TRUE(blocks(bar, kCentre));                                     // centre (0.5, 0.5, 2.05) inside
+  EXPECT_FALSE(blocks(bar, kAllCorners));
+  // Two frustums (an edge case): a corner in the second one counts.
+  const Shaft edge({3, 0.5, 3}, kUnit, 0);
+  EXPECT_TRUE(edge.blocks(box({1.2, 0.4, 0.4}, {1.3, 0.6, 0.5}), kNaive));  // near the +x face, low
+}
+
+TEST(Lvb, BlockerTestNames) {
+  for (BlockerTest t : {BlockerTest::kConservative, BlockerTest::kNaive, BlockerTest::kAllCorners, BlockerTest::kCentre})
+    EXPECT_EQ(parse_blocker_test(to_string(t)), t);
+  EXPECT_TRUE(safe_for_rendering(BlockerTest::kConservative));
+  EXPECT_FALSE(safe_for_rendering(BlockerTest::kNaive));
+  EXPECT_FALSE(safe_for_rendering(BlockerTest::kAllCorners));
+  EXPECT_FALSE(safe_for_rendering(BlockerTest::kCentre));
+  EXPECT_THROW(parse_blocker_test("included"), InputError);
+}
+
 // --- End to end on small scenes -------------------------------------------------------------
 
 std::vector<TriangleVertices> two_triangles() {
@@ -110,6 +158,30 @@ TEST(Lvb, KnownBitsForAnOccluderAboveASurface) {
   EXPECT_EQ(r.per_light[3].culled_leaves, 0u);
 }
 
+// A floor under a plate of its size, the light above (tests/data/good/plate_over_floor.aff):
+// the plate's box spans the floor's shaft with no corner inside it and holds none of its
+// vertices. The naive test culls the floor's leaf, whose shadow rays the plate blocks.
+TEST(Lvb, TheNaiveTestCullsALeafThatTheConservativeTestKeeps) {
+  const std::vector<TriangleVertices> tris = {
+      {{-4, 0, 4}, {4, 0, 4}, {4, 0, -4}}, {{-4, 0, 4}, {4, 0, -4}, {-4, 0, -4}},  // floor
+      {{-4, 5, 4}, {4, 5, 4}, {4, 5, -4}}, {{-4, 5, 4}, {4, 5, -4}, {-4, 5, -4}},  // plate
+      {{20, -1, 20}, {20.1f, 6, 20}, {20, -1, 20.1f}}};                             // widens the root cell
+  const KdTree tree = KdTree::build(tris);
+  const std::vector<Vec3d> lights = {{0, 10, 0}};
+  std::uint32_t floor = kNoHit;
+  for (std::uint32_t i = 0; i < tree.leaves().size(); ++i)
+    if (tree.leaves()[i].count > 0 && tree.leaves()[i].tight.hi.y == 0) floor = i;
+  ASSERT_NE(floor, kNoHit) << "the floor has a leaf of its own";
+  const LvbResult safe = compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical});
+  const LvbResult naive =
+      compute_lvb(tree, lights, {LvbBounds::kTight, LvbMethod::kHierarchical, BlockerTest::kNaive});
+  EXPECT_TRUE(safe.table.bit(floor, 0));
+  EXPECT_FALSE(naive.table.bit(floor, 0));
+  std::mt19937_64 rng(21);
+  EXPECT_EQ(testing::check_culled_pairs(tree, lights, safe.table, rng).failures, 0u);
+  EXPECT_GT(testing::check_culled_pairs(tree, lights, naive.table, rng).failures, 0u) << "the culls are wrong";
+}
+
 std::vector<TriangleVertices> random_scene(std::mt19937_64& rng, std::size_t n, double offset, float size) {
   std::uniform_real_distribution<float> u(-1, 1);
   std::vector<TriangleVertices> tris;
@@ -146,6 +218,11 @@ TEST(Lvb, ReferenceAndHierarchicalAgreeOnRandomScenes) {
     const KdTree tree = KdTree::build(tris, config);
     const auto lights = random_lights(rng, tree.bounds(), 1 + rng() % 5);
     for (LvbBounds bounds : {LvbBounds::kCell, LvbBounds::kTight}) {
+      // The study tests prune with the conservative test too (Shaft::blocks): the same bits.
+      for (BlockerTest test : {BlockerTest::kNaive, BlockerTest::kAllCorners, BlockerTest::kCentre})
+        ASSERT_EQ(compute_lvb(tree, lights, {bounds, LvbMethod::kReference, test}).table,
+                  compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical, test}).table)
+            << "scene " << scene << " bounds " << to_string(bounds) << " test " << to_string(test);
       const LvbResult ref = compute_lvb(tree, lights, {bounds, LvbMethod::kReference});
       const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
       ASSERT_EQ(ref.table, hier.table) << "scene " << scene << " bounds " << to_string(bounds);

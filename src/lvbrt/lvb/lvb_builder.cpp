@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "lvbrt/base/error.h"
 #include "lvbrt/base/stopwatch.h"
@@ -25,15 +26,15 @@ struct Counters {
 
 // The paper's loop: every other non-empty leaf, candidate filter first.
 bool blocked_reference(const KdTree& tree, const std::vector<std::uint32_t>& nonempty, std::uint32_t self,
-                       const Shaft& shaft, LvbBounds bounds, LvbLightStats& stats) {
+                       const Shaft& shaft, const LvbOptions& options, LvbLightStats& stats) {
   const auto& leaves = tree.leaves();
   for (std::uint32_t other : nonempty) {
     if (other == self) continue;
-    const Aabbd box = box_of(leaves[other], bounds);
+    const Aabbd box = box_of(leaves[other], options.bounds);
     if (!shaft.candidate(box)) continue;
     ++stats.candidates;
     ++stats.box_tests;
-    if (shaft.may_intersect(box)) return true;
+    if (shaft.blocks(box, options.test)) return true;
   }
   return false;
 }
@@ -45,9 +46,10 @@ struct SubtreeEntry {
 
 // Whether a non-empty leaf other than `self` in the subtree `root` may block: the walk prunes
 // subtrees whose cell misses the shaft. A leaf's box lies inside every ancestor cell and both
-// tests are monotone in the box, so no blocker is pruned away.
-bool subtree_blocks(const KdTree& tree, SubtreeEntry root, std::uint32_t self, const Shaft& shaft, LvbBounds bounds,
-                    LvbLightStats& stats) {
+// tests are monotone in the box, so no blocker is pruned away; a box that blocks by another
+// test also passes both for every box containing it (Shaft::blocks), so that holds for every test.
+bool subtree_blocks(const KdTree& tree, SubtreeEntry root, std::uint32_t self, const Shaft& shaft,
+                    const LvbOptions& options, LvbLightStats& stats) {
   SubtreeEntry stack[128];
   int sp = 0;
   stack[sp++] = root;
@@ -60,9 +62,9 @@ bool subtree_blocks(const KdTree& tree, SubtreeEntry root, std::uint32_t self, c
     if (n.is_leaf()) {
       const std::uint32_t id = tree.leaf_id(e.node);
       if (id == self || n.triangle_count() == 0) continue;
-      const Aabbd box = box_of(tree.leaves()[id], bounds);
+      const Aabbd box = box_of(tree.leaves()[id], options.bounds);
       ++stats.box_tests;
-      if (shaft.candidate(box) && shaft.may_intersect(box)) return true;
+      if (shaft.candidate(box) && shaft.blocks(box, options.test)) return true;
       continue;
     }
     SubtreeEntry below{e.node + 1, e.cell}, above{n.above_child(), e.cell};
@@ -112,6 +114,27 @@ LvbBounds parse_lvb_bounds(const std::string& name) {
 
 const char* to_string(LvbBounds b) { return b == LvbBounds::kCell ? "cell" : "tight"; }
 
+namespace {
+constexpr std::pair<BlockerTest, const char*> kBlockerTestNames[] = {
+    {BlockerTest::kConservative, "conservative"},
+    {BlockerTest::kNaive, "naive"},
+    {BlockerTest::kAllCorners, "all-corners"},
+    {BlockerTest::kCentre, "centre"},
+};
+}  // namespace
+
+BlockerTest parse_blocker_test(const std::string& name) {
+  for (const auto& [test, text] : kBlockerTestNames)
+    if (name == text) return test;
+  throw InputError("unknown LVB test '" + name + "' (expected conservative, naive, all-corners or centre)");
+}
+
+const char* to_string(BlockerTest t) {
+  for (const auto& [test, text] : kBlockerTestNames)
+    if (t == test) return text;
+  return "?";
+}
+
 double lvb_margin(const KdTree& tree) {
   double max_abs = 0;
   const Aabbf& b = tree.bounds();
@@ -141,7 +164,7 @@ LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const L
       const SiblingSubtrees siblings(tree, leaves[id]);
       const auto blocked_hierarchical = [&](const Shaft& shaft, LvbLightStats& s) {
         for (const SubtreeEntry& subtree : siblings)
-          if (subtree_blocks(tree, subtree, id, shaft, options.bounds, s)) return true;
+          if (subtree_blocks(tree, subtree, id, shaft, options, s)) return true;
         return false;
       };
       for (std::size_t l = 0; l < lights.size(); ++l) {
@@ -151,7 +174,7 @@ LvbResult compute_lvb(const KdTree& tree, std::span<const Vec3d> lights, const L
         bool blocked = true;
         if (!shaft.light_inside())
           blocked = options.method == LvbMethod::kReference
-                        ? blocked_reference(tree, nonempty, id, shaft, options.bounds, s)
+                        ? blocked_reference(tree, nonempty, id, shaft, options, s)
                         : blocked_hierarchical(shaft, s);
         result.table.set(id, l, blocked);  // rows are per leaf: no two threads share a word
         s.culled_leaves += !blocked;

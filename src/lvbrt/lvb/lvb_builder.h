@@ -9,6 +9,7 @@
 
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/lvb/lvb_table.h"
+#include "lvbrt/lvb/shaft.h"
 
 namespace lvbrt {
 
@@ -20,9 +21,16 @@ enum class LvbMethod { kReference, kHierarchical };
 LvbBounds parse_lvb_bounds(const std::string& name);  // "cell" | "tight"; InputError otherwise
 const char* to_string(LvbBounds b);
 
+/// "conservative" | "naive" | "all-corners" | "centre"; InputError otherwise.
+BlockerTest parse_blocker_test(const std::string& name);
+const char* to_string(BlockerTest t);
+/// Only the conservative test gives bits that never cull a blocked shadow ray.
+inline bool safe_for_rendering(BlockerTest t) { return t == BlockerTest::kConservative; }
+
 struct LvbOptions {
   LvbBounds bounds = LvbBounds::kCell;
   LvbMethod method = LvbMethod::kHierarchical;
+  BlockerTest test = BlockerTest::kConservative;  ///< the others are for study (safe_for_rendering)
 };
 
 /// Counts per light, gathered while computing the bits.

@@ -14,7 +14,7 @@ double min_signed_distance(const Plane& p, const Aabbd& b, double margin) {
 
 }  // namespace
 
-Shaft::Shaft(const Vec3d& light, const Aabbd& leaf_box, double margin) : margin_(margin) {
+Shaft::Shaft(const Vec3d& light, const Aabbd& leaf_box, double margin) : light_(light), margin_(margin) {
   Aabbd box = leaf_box;
   for (int k = 0; k < 3; ++k) {
     box.lo[k] -= margin;
@@ -46,6 +46,7 @@ Shaft::Shaft(const Vec3d& light, const Aabbd& leaf_box, double margin) : margin_
       corner[c][b] = ub[c];
     }
     Frustum& f = frustums_[frustum_count_++];
+    f.base = corner;
     const Vec3d face_center = (corner[0] + corner[2]) * 0.5;
     for (int c = 0; c < 4; ++c) {
       Vec3d n = cross(corner[c] - light, corner[(c + 1) % 4] - light);
@@ -74,12 +75,14 @@ bool Shaft::candidate(const Aabbd& b) const {
   return true;
 }
 
+bool Shaft::behind_open_base(const Aabbd& b) const {
+  // Exact float comparison, no margin: a box touching the base plane from behind is out.
+  const int k = open_base_.axis;
+  return k >= 0 && (open_base_.light_above ? b.hi[k] <= open_base_.face : b.lo[k] >= open_base_.face);
+}
+
 bool Shaft::may_intersect(const Aabbd& b) const {
-  if (open_base_.axis >= 0) {
-    // Exact float comparison, no margin: a box touching the base plane from behind is out.
-    const int k = open_base_.axis;
-    if (open_base_.light_above ? b.hi[k] <= open_base_.face : b.lo[k] >= open_base_.face) return false;
-  }
+  if (behind_open_base(b)) return false;
   for (int i = 0; i < frustum_count_; ++i) {
     bool outside = false;
     for (const Plane& p : frustums_[i].planes)
@@ -88,6 +91,52 @@ bool Shaft::may_intersect(const Aabbd& b) const {
         break;
       }
     if (!outside) return true;
+  }
+  return false;
+}
+
+bool Shaft::point_inside(const Frustum& f, const Vec3d& p) const {
+  for (const Plane& plane : f.planes)
+    if (dot(plane.n, p) + plane.d > margin_) return false;
+  return true;
+}
+
+bool Shaft::blocks(const Aabbd& b, BlockerTest test) const {
+  if (test == BlockerTest::kConservative) return may_intersect(b);
+  if (behind_open_base(b)) return false;
+  Aabbd w = b;  // widened as may_intersect() widens it
+  for (int k = 0; k < 3; ++k) {
+    w.lo[k] -= margin_;
+    w.hi[k] += margin_;
+  }
+  const auto corner = [&](int c) { return Vec3d{c & 1 ? w.hi.x : w.lo.x, c & 2 ? w.hi.y : w.lo.y, c & 4 ? w.hi.z : w.lo.z}; };
+  const auto in_box = [&](const Vec3d& p) {
+    for (int k = 0; k < 3; ++k)
+      if (p[k] < w.lo[k] || p[k] > w.hi[k]) return false;
+    return true;
+  };
+  for (int i = 0; i < frustum_count_; ++i) {
+    const Frustum& f = frustums_[i];
+    switch (test) {
+      case BlockerTest::kCentre:
+        if (point_inside(f, (w.lo + w.hi) * 0.5)) return true;
+        break;
+      case BlockerTest::kAllCorners: {
+        bool all = true;
+        for (int c = 0; c < 8 && all; ++c) all = point_inside(f, corner(c));
+        if (all) return true;
+        break;
+      }
+      case BlockerTest::kNaive:
+        for (int c = 0; c < 8; ++c)
+          if (point_inside(f, corner(c))) return true;
+        if (in_box(light_)) return true;
+        for (const Vec3d& v : f.base)
+          if (in_box(v)) return true;
+        break;
+      case BlockerTest::kConservative:
+        break;
+    }
   }
   return false;
 }

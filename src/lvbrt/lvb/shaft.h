@@ -21,6 +21,17 @@ struct Plane {
 /// Apex at the light, base a box face: four side planes plus the base plane.
 struct Frustum {
   std::array<Plane, 5> planes;
+  std::array<Vec3d, 4> base;  ///< the base face's corners (the fifth vertex is the light)
+};
+
+/// Which boxes count as blockers of a shaft. Only kConservative is safe for rendering: the
+/// others are readings of the paper's "a leaf included in the frustum", kept to study what
+/// they cull and get wrong (docs/lvb.md, "How the paper's test must be read").
+enum class BlockerTest {
+  kConservative,  ///< the box may intersect a frustum (no separating plane among its five)
+  kNaive,         ///< a corner of the box lies in a frustum, or a frustum's vertex in the box
+  kAllCorners,    ///< all eight corners of the box lie in one frustum
+  kCentre,        ///< the centre of the box lies in a frustum
 };
 
 /// For a flat leaf box (zero extent on `axis`) the shaft is one pyramid over the box itself,
@@ -48,8 +59,16 @@ class Shaft {
   bool candidate(const Aabbd& box) const;
   /// Whether `box` (widened) may intersect the union of the frustums; conservative.
   bool may_intersect(const Aabbd& box) const;
+  /// Whether `box` blocks by `test`. Each non-conservative test implies may_intersect() of
+  /// the box and of every box containing it, so a walk that prunes with may_intersect() still
+  /// finds every blocker the test names. Points count as inside within the margin.
+  bool blocks(const Aabbd& box, BlockerTest test) const;
 
  private:
+  bool behind_open_base(const Aabbd& box) const;
+  bool point_inside(const Frustum& f, const Vec3d& p) const;
+
+  Vec3d light_;
   int frustum_count_ = 0;
   std::array<Frustum, 3> frustums_;
   OpenBase open_base_;
