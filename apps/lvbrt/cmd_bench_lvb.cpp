@@ -21,6 +21,7 @@
 #include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
+#include "lvb_options.h"
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/base/stopwatch.h"
 #include "lvbrt/lvb/lvb_builder.h"
@@ -40,6 +41,7 @@ struct BenchLvbArgs {
   SceneArgs scene;
   KdArgs kd;
   std::string bounds = kDefaultLvbBounds;
+  std::string test = kDefaultLvbTest;
   int max_depth = 0;
   int threads = 0;
   int repeats = 3;
@@ -140,20 +142,21 @@ std::size_t count_differences(const std::vector<std::uint8_t>& a, const std::vec
   return n;
 }
 
-void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, const KdTreeConfig& config, int threads);
+void run_passes(const BenchLvbArgs& args, const Scene& scene, const LvbOptions& lvb, const KdTreeConfig& config, int threads);
 
 void run_bench_lvb(const BenchLvbArgs& args) {
-  const LvbBounds bounds = parse_lvb_bounds(args.bounds);
+  const LvbOptions lvb{parse_lvb_bounds(args.bounds), LvbMethod::kHierarchical, parse_blocker_test(args.test)};
   const KdTreeConfig config = kd_config(args.kd);  // an unknown preset fails before loading
   WorkerThreads workers(args.threads);
   const LoadedScene loaded = load(args.scene);
-  workers.run([&] { run_passes(args, loaded.scene, bounds, config, workers.count()); });
+  workers.run([&] { run_passes(args, loaded.scene, lvb, config, workers.count()); });
 }
 
-void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, const KdTreeConfig& config, int threads) {
+void run_passes(const BenchLvbArgs& args, const Scene& scene, const LvbOptions& lvb, const KdTreeConfig& config, int threads) {
+  const LvbBounds bounds = lvb.bounds;
   const std::vector<TriangleVertices> triangles = scene.triangle_vertices();
   const KdTree tree = KdTree::build(triangles, config);
-  const LvbResult bits = compute_lvb(tree, scene.light_positions(), {bounds, LvbMethod::kHierarchical});
+  const LvbResult bits = compute_lvb(tree, scene.light_positions(), lvb);
   const EmbreeScene embree(triangles, threads);
 
   RenderOptions options;
@@ -228,7 +231,9 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
 
   const std::vector<std::uint8_t>& off = passes[0].answers;
   const std::size_t paper_wrong = count_differences(off, passes[1].answers);
-  if (count_differences(off, passes[2].answers) != 0)
+  // Conservative bits keep exact mode exact; a study test's bits need not (they are counted).
+  const std::size_t exact_wrong = count_differences(off, passes[2].answers);
+  if (safe_for_rendering(lvb.test) && exact_wrong != 0)
     throw std::runtime_error("bench lvb: exact mode disagreed with the full shadow rays");
   const std::size_t embree_differences = count_differences(off, passes[3].answers);
   if (!args.no_classes && count_differences(off, passes[5].answers) != 0)
@@ -254,6 +259,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     j.update({{"scene", scene.source}, {"threads", threads}, {"kd_preset", args.kd.preset},
               {"lvb_bounds", to_string(bounds)}, {"max_depth", args.max_depth}, {"leaves", tree.leaves().size()},
               {"shadow_tests", n}, {"culled_share", culled}, {"paper_wrong_culls", paper_wrong},
+              {"exact_wrong_culls", exact_wrong},
               {"embree_disagreements", embree_differences}, {"occluded_share", n ? double(occluded) / double(n) : 0.0},
               {"repeats", args.repeats}, {"host", host_json()},
               {"classes", args.no_classes ? nlohmann::json(nullptr)
@@ -261,6 +267,7 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
                                                            {"preprocess_seconds", classes.seconds},
                                                            {"memory_bytes", classes.table.memory_bytes()},
                                                            {"decided_share", n ? 1.0 - double(class_traced) / double(n) : 0.0}}}});
+    add_lvb_test_json(j, lvb.test);
     j["cache"] = {{"grid", cache_options.grid}, {"cells_per_light", ShadowCache::cells_for(cache_options.grid)},
                   {"batch", cache_options.batch}};
     for (const Pass& p : passes) {
@@ -277,12 +284,12 @@ void run_passes(const BenchLvbArgs& args, const Scene& scene, LvbBounds bounds, 
     write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::printf("%s: %s (hits facing a light, max depth %d), %s, kd preset '%s' (%zu leaves), %s bounds, %s\n",
+  std::printf("%s: %s (hits facing a light, max depth %d), %s, kd preset '%s' (%zu leaves), %s bounds%s, %s\n",
               scene.source.c_str(), count_of(n, "shadow test").c_str(), args.max_depth,
               count_of(scene.lights.size(), "light").c_str(), args.kd.preset.c_str(), tree.leaves().size(),
-              to_string(bounds), count_of(static_cast<std::uint64_t>(threads), "thread").c_str());
-  std::printf("LVB culls %.2f%% of the tests; paper mode answered %zu wrongly; Embree disagreed with the kd-tree on %zu\n",
-              100 * culled, paper_wrong, embree_differences);
+              to_string(bounds), lvb_test_note(lvb.test).c_str(), count_of(static_cast<std::uint64_t>(threads), "thread").c_str());
+  std::printf("LVB culls %.2f%% of the tests; paper mode answered %zu wrongly, exact mode %zu; Embree disagreed with the kd-tree on %zu\n",
+              100 * culled, paper_wrong, exact_wrong, embree_differences);
   if (!args.no_classes)
     std::printf("The visibility classes (depth %d, %.3f s, %s) decide %.2f%% of the tests without a ray, all as the full rays do\n",
               args.classes_depth, classes.seconds, memory_text(classes.table.memory_bytes()).c_str(),
@@ -311,6 +318,7 @@ void register_bench_lvb(CLI::App& bench) {
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  add_lvb_test_option(*cmd, args->test);
   cmd->add_option("--max-depth", args->max_depth, "Bounces whose hits also make shadow tests (0: primary only, as in the paper)")
       ->check(CLI::Range(0, 64))->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads, used as given (default: all cores)")->check(CLI::Range(1, 1024));

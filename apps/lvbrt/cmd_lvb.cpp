@@ -13,6 +13,7 @@
 #include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
+#include "lvb_options.h"
 #include "lvbrt/accel/kdtree_io.h"
 #include "lvbrt/lvb/lvb_builder.h"
 #include "lvbrt/lvb/lvb_file.h"
@@ -24,6 +25,7 @@ struct LvbArgs {
   SceneArgs scene;
   KdArgs kd;
   std::string bounds = kDefaultLvbBounds;
+  std::string test = kDefaultLvbTest;
   bool reference = false;
   bool json = false;
   std::string save;
@@ -31,6 +33,9 @@ struct LvbArgs {
 
 void run_lvb(const LvbArgs& args) {
   const LvbBounds bounds = parse_lvb_bounds(args.bounds);
+  const BlockerTest test = parse_blocker_test(args.test);
+  if (!safe_for_rendering(test) && !args.save.empty())
+    throw UsageError("--save: bits of --lvb-test " + args.test + " are not safe for rendering (a study mode); not saved");
   const KdTreeConfig config = kd_config(args.kd);  // an unknown preset fails before loading
   if (args.json && args.save == "-") throw UsageError("--save -: standard output carries --json's report; name a file");
   Outputs outputs;
@@ -41,10 +46,10 @@ void run_lvb(const LvbArgs& args) {
   const KdTree tree = KdTree::build(scene.triangle_vertices(), config);
   const std::vector<Vec3d> lights = scene.light_positions();
 
-  const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical});
+  const LvbResult hier = compute_lvb(tree, lights, {bounds, LvbMethod::kHierarchical, test});
   std::optional<LvbResult> ref;
   if (args.reference) {
-    ref = compute_lvb(tree, lights, {bounds, LvbMethod::kReference});
+    ref = compute_lvb(tree, lights, {bounds, LvbMethod::kReference, test});
     if (!(ref->table == hier.table)) throw std::runtime_error("reference and hierarchical LVB bits differ (a bug)");
   }
   const std::size_t all = tree.leaves().size(), nonempty = hier.nonempty_leaves;
@@ -63,6 +68,7 @@ void run_lvb(const LvbArgs& args) {
               {"lights", lights.size()}, {"margin", hier.margin}, {"memory_bytes", hier.table.memory_bytes()},
               {"kd_build_seconds", tree.stats().build_seconds},
               {"seconds", {{"hierarchical", hier.seconds}, {"reference", ref ? nlohmann::json(ref->seconds) : nlohmann::json(nullptr)}}}});
+    add_lvb_test_json(j, test);
     for (std::size_t l = 0; l < lights.size(); ++l) {
       const LvbLightStats& s = hier.per_light[l];
       j["per_light"].push_back({{"light", l},
@@ -77,9 +83,9 @@ void run_lvb(const LvbArgs& args) {
     write_stdout(j.dump(2) + '\n');
     return;
   }
-  std::fprintf(report, "%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %s; %s bounds\n",
+  std::fprintf(report, "%s: %zu triangles; kd preset '%s': %zu leaves (%zu non-empty); %s; %s bounds%s\n",
                scene.source.c_str(), scene.triangles.size(), args.kd.preset.c_str(), all, nonempty,
-               count_of(lights.size(), "light").c_str(), to_string(bounds));
+               count_of(lights.size(), "light").c_str(), to_string(bounds), lvb_test_note(test).c_str());
   std::fprintf(report, "%5s %10s %9s %9s   %-27s %12s %s\n", "light", "culled", "/nonempty", "/all", "frustums 0/1/2/3",
                "box tests", ref ? "candidates (reference)" : "");
   for (std::size_t l = 0; l < lights.size(); ++l) {
@@ -108,6 +114,7 @@ void register_lvb(CLI::App& app) {
   add_scene_options(*cmd, args->scene);
   add_kd_options(*cmd, args->kd);
   cmd->add_option("--lvb-bounds", args->bounds, "Leaf box: cell (the paper) or tight")->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  add_lvb_test_option(*cmd, args->test);
   cmd->add_flag("--reference", args->reference, "Also run the paper's O(n^2) reference loop, time it and check the bits agree");
   cmd->add_option("--save", args->save, "Write the kd-tree and the bits to FILE (for render --lvb-file; - for stdout)");
   cmd->add_flag("--json", args->json, "Print JSON on stdout");

@@ -17,6 +17,7 @@
 #include "cli_outputs.h"
 #include "commands.h"
 #include "kd_options.h"
+#include "lvb_options.h"
 #include "lvbrt/accel/embree_scene.h"
 #include "lvbrt/accel/kdtree.h"
 #include "lvbrt/base/host_memory.h"
@@ -46,6 +47,7 @@ struct RenderArgs {
   std::string exr_pixel = "half";
   std::string lvb = "off";
   std::string lvb_bounds = kDefaultLvbBounds;
+  std::string lvb_test = kDefaultLvbTest;
   std::string lvb_file;
   bool lvb_verify = false;
   bool lvb_baseline = false;
@@ -63,6 +65,7 @@ struct RenderPlan {
   bool both = false;
   LvbMode lvb_mode = LvbMode::kOff;
   LvbBounds lvb_bounds = LvbBounds::kTight;
+  BlockerTest lvb_test = BlockerTest::kConservative;
   bool classes = false;  ///< --lvb classes: the per-triangle visibility classes, on either engine
   bool cache = false;    ///< --lvb cache or classes+cache: the shadow cache (after the classes), either engine
   ImageEncoding encoding;
@@ -72,6 +75,7 @@ struct RenderPlan {
 struct LvbRun {
   LvbMode mode = LvbMode::kOff;
   LvbBounds bounds = LvbBounds::kCell;
+  BlockerTest test = BlockerTest::kConservative;  ///< --lvb-test; files hold conservative bits only
   bool verified = false;
   double preprocess_seconds = 0;  ///< 0 when the bits came from --lvb-file
   std::vector<LvbLightCounts> counts;
@@ -125,6 +129,8 @@ nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
       // Truly unoccluded tests: traced and clear, plus culled and clear (facing away: not lit).
       const std::uint64_t unoccluded = (l.traced - l.occluded) + (c.culled - c.truly_blocked);
       row["wrong_culls"] = c.wrong;
+      row["wrong_share"] = share(c.wrong);
+      row["wrong_of_culled"] = c.culled ? double(c.wrong) / double(c.culled) : 0.0;
       row["oracle_unoccluded"] = share(unoccluded);
       row["culled_over_oracle"] = unoccluded ? double(c.culled) / double(unoccluded) : 0.0;
     }
@@ -133,6 +139,7 @@ nlohmann::json lvb_json(const LvbRun& lvb, const RenderStats& s) {
   nlohmann::json j = {{"mode", to_string(lvb.mode)}, {"bounds", to_string(lvb.bounds)}, {"verified", lvb.verified},
                       {"preprocess_seconds", lvb.preprocess_seconds}, {"per_light", lights},
                       {"shadow_seconds", s.times.shadow}};
+  add_lvb_test_json(j, lvb.test);
   if (lvb.baseline) {
     j["shadow_seconds_without_lvb"] = lvb.baseline->times.shadow;
     j["identical_to_lvb_off"] = lvb.identical_to_baseline;
@@ -241,6 +248,7 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
   plan.cache = args.lvb == "cache" || args.lvb == "classes+cache";
   plan.lvb_mode = plan.classes || plan.cache ? LvbMode::kOff : parse_lvb_mode(args.lvb);
   plan.lvb_bounds = parse_lvb_bounds(args.lvb_bounds);
+  plan.lvb_test = parse_blocker_test(args.lvb_test);
   // The classes need a kd-tree for their candidates even when Embree traces the rays, and
   // the cache's verification traces with the kd-tree (it is exact).
   if (args.engine == "embree" && !plan.classes && !(plan.cache && args.lvb_verify))
@@ -249,9 +257,9 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
   if (!plan.cache) refuse_if_given(cmd, {"--cache-grid"}, "only with --lvb cache or classes+cache");
   if (plan.classes || plan.cache) {
     // The classes need a kd-tree for their candidates even when Embree traces the rays.
-    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "not with --lvb " + args.lvb + " (no leaf bits)");
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds", "--lvb-test"}, "not with --lvb " + args.lvb + " (no leaf bits)");
   } else if (plan.lvb_mode == LvbMode::kOff) {
-    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds"}, "only with --lvb paper or exact");
+    refuse_if_given(cmd, {"--lvb-file", "--lvb-bounds", "--lvb-test"}, "only with --lvb paper or exact");
     refuse_if_given(cmd, {"--lvb-verify", "--lvb-baseline", "--lvb-debug-light"},
                     "only with --lvb paper, exact, classes, cache or classes+cache");
   } else if (args.engine != "kdtree") {
@@ -259,6 +267,7 @@ RenderPlan plan_render(const CLI::App& cmd, const RenderArgs& args) {
   }
   if (!args.lvb_file.empty()) {
     refuse_if_given(cmd, {"--lvb-bounds"}, "the bits' bounds come from --lvb-file");
+    refuse_if_given(cmd, {"--lvb-test"}, "the bits come from --lvb-file (saved with the conservative test)");
     refuse_if_given(cmd, kd_option_names(), "the kd-tree comes from --lvb-file");
   }
   if (args.lvb_debug_light < 0) refuse_if_given(cmd, {"--lvb-debug-image"}, "also give --lvb-debug-light K");
@@ -387,12 +396,23 @@ std::string lvb_summary(const LvbRun& lvb, const RenderStats& s) {
   }
   const LightStats shadow = s.shadow_totals();
   char buf[512];
-  std::snprintf(buf, sizeof buf, "LVB (%s mode, %s bounds): %s of %s shadow tests (%.2f%%) decided without a %s; ",
-                to_string(lvb.mode), to_string(lvb.bounds), grouped(culled).c_str(), grouped(shadow.tests).c_str(),
-                shadow.tests ? 100.0 * double(culled) / double(shadow.tests) : 0.0,
+  std::snprintf(buf, sizeof buf, "LVB (%s mode, %s bounds%s): %s of %s shadow tests (%.2f%%) decided without a %s; ",
+                to_string(lvb.mode), to_string(lvb.bounds), lvb_test_note(lvb.test).c_str(), grouped(culled).c_str(),
+                grouped(shadow.tests).c_str(), shadow.tests ? 100.0 * double(culled) / double(shadow.tests) : 0.0,
                 lvb.mode == LvbMode::kExact ? "full ray (only the leaf's own triangles tested)" : "ray");
-  return buf + culling_tail(lvb.verified, wrong, "every culled test traced in full to check", s, lvb.baseline,
-                            lvb.identical_to_baseline, "LVB");
+  std::string text = buf + culling_tail(lvb.verified, wrong, "every culled test traced in full to check", s,
+                                        lvb.baseline, lvb.identical_to_baseline, "LVB");
+  if (!lvb.verified) return text;
+  // Per light: culled and wrong, each as a share of the light's tests.
+  text += " Per light, culled / wrong of its tests:";
+  for (std::size_t l = 0; l < lvb.counts.size(); ++l) {
+    const double tests = double(std::max<std::uint64_t>(s.lights[l].tests, 1));
+    std::snprintf(buf, sizeof buf, "%s %zu: %.2f%% / %.3f%% (%s wrong)", l ? "," : "", l,
+                  100.0 * double(lvb.counts[l].culled) / tests, 100.0 * double(lvb.counts[l].wrong) / tests,
+                  grouped(lvb.counts[l].wrong).c_str());
+    text += buf;
+  }
+  return text + ".";
 }
 
 // With `tail` false (classes+cache: the cache's sentence ends the summary) the sentence stops
@@ -487,9 +507,10 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
   } else {
     built = KdTree::build(triangles, kd);
     run.build_seconds = built.stats().build_seconds;
-    LvbResult r = compute_lvb(built, lights, {plan.lvb_bounds, LvbMethod::kHierarchical});
+    LvbResult r = compute_lvb(built, lights, {plan.lvb_bounds, LvbMethod::kHierarchical, plan.lvb_test});
     lvb.preprocess_seconds = r.seconds;
     lvb.bounds = plan.lvb_bounds;
+    lvb.test = plan.lvb_test;
     computed = std::move(r.table);
   }
   const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
@@ -788,6 +809,7 @@ void register_render(CLI::App& app) {
       ->check(CLI::Range(0, kMaxShadowCacheGrid))->capture_default_str();
   lvb->add_option("--lvb-bounds", args->lvb_bounds, "Leaf box for the bits: cell or tight")
       ->check(CLI::IsMember({"cell", "tight"}))->capture_default_str();
+  add_lvb_test_option(*lvb, args->lvb_test);
   lvb->add_option("--lvb-file", args->lvb_file, "Use the kd-tree and bits saved by 'lvbrt lvb --save'");
   lvb->add_flag("--lvb-verify", args->lvb_verify,
                 "Also trace every culled shadow ray in full (a second pass) and count wrong culls per light");
