@@ -67,6 +67,27 @@ TEST(LvbTestOptionCli, AcceptedByLvbRenderAndBenchLvbAndLabelledInTheJson) {
   std::filesystem::remove_all(dir);
 }
 
+// Table 4's two denominators (issue 21): the paper's leaf counts include empty leaves, so
+// `lvbrt lvb` gives the culled share of all leaves beside that of the non-empty ones.
+TEST(LvbTestOptionCli, LvbReportsCulledLeavesOfAllAndOfNonEmptyLeaves) {
+  LVBRT_REQUIRE_CLI();
+  const std::string scene = lvbrt::testing::quoted_path(lvbrt::testing::test_data("good/plate_over_floor.aff"));
+  const CliRun r = run_lvbrt("lvb " + scene + " --lvb-test naive --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const double all = j["leaves"], nonempty = j["nonempty_leaves"];
+  ASSERT_LT(nonempty, all) << "the scene has empty leaves";
+  const nlohmann::json& l = j["per_light"][0];
+  const double culled = l["culled_leaves"];
+  ASSERT_GT(culled, 0.0);
+  EXPECT_DOUBLE_EQ(l["culled_of_all"].get<double>(), culled / all);
+  EXPECT_DOUBLE_EQ(l["culled_of_nonempty"].get<double>(), culled / nonempty);
+  const CliRun text = run_lvbrt("lvb " + scene + " --lvb-test naive");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("/nonempty"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("/all"), std::string::npos) << text.out;
+}
+
 TEST(LvbTestOptionCli, RefusedValuesAndCombinationsExitTwoWithOneLine) {
   LVBRT_REQUIRE_CLI();
   const auto dir = lvbrt::testing::fresh_folder("lvb_test_refused");
