@@ -7,12 +7,8 @@
 # Usage: scripts/classes-table.sh [WIDTH HEIGHT]   (default 1920 1080). Scenes from $LVBRT_SCENES.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-scenes=${LVBRT_SCENES:-"$root/../shared/scenes"}
-width=${1:-1920}
-height=${2:-1080}
-lvbrt="$root/build/bin/lvbrt"
-[ -x "$lvbrt" ] || bash "$root/scripts/build.sh" "$root/build"
-work=$(mktemp -d)
+# shellcheck source=scripts/results-common.sh
+source "$root/scripts/results-common.sh"
 out="$root/docs/results/classes.json"
 tmp="$root/docs/results/.classes.json.tmp"
 trap 'rm -rf "$work" "$tmp" "$root/docs/RESULTS.md.classes.tmp"' EXIT

@@ -15,12 +15,8 @@ if [ "${1:-}" = "--no-sim" ]; then
   run_sim=0
   shift
 fi
-scenes=${LVBRT_SCENES:-"$root/../shared/scenes"}
-width=${1:-1920}
-height=${2:-1080}
-lvbrt="$root/build/bin/lvbrt"
-[ -x "$lvbrt" ] || bash "$root/scripts/build.sh" "$root/build"
-work=$(mktemp -d)
+# shellcheck source=scripts/results-common.sh
+source "$root/scripts/results-common.sh"
 # RESULTS.md is written beside itself and renamed into place once complete.
 tmp="$root/docs/.RESULTS.md.tmp"
 trap 'rm -rf "$work" "$tmp"' EXIT

@@ -10,13 +10,9 @@
 # (cell bounds cull nothing on these scenes, docs/lvb.md). Scenes come from $LVBRT_SCENES.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-scenes=${LVBRT_SCENES:-"$root/../shared/scenes"}
-width=${1:-1920}
-height=${2:-1080}
-lvbrt="$root/build/bin/lvbrt"
-[ -x "$lvbrt" ] || bash "$root/scripts/build.sh" "$root/build"
+# shellcheck source=scripts/results-common.sh
+source "$root/scripts/results-common.sh"
 config="$root/configs/tni_table6.toml"
-work=$(mktemp -d)
 # The table is written beside its target and renamed into place once complete (a failed run
 # leaves the last table untouched).
 out="$root/docs/results/table6.json"
