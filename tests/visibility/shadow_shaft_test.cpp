@@ -159,8 +159,10 @@ TEST(ShadowShaft, PredicatesAgreeWithTheRenderersRays) {
 // triangle with the light straight above and a parallel blocker over it. Each shadow ray
 // starts epsilon above the surface and is tested from tmin = epsilon along its direction,
 // about 2 epsilon up: a blocker at 1.8 epsilon lies between the offset origin and that first
-// point, so no ray meets it and the shaft must not call the triangle blocked; at 4 epsilon
-// every ray meets it and the shaft says so (the case is one the predicate can decide).
+// point, so no ray meets it and the shaft must not call the triangle blocked; at 2.1 epsilon
+// every ray meets it, but within the margin the predicate keeps above the rays' first points
+// (tmin plus 2^-18 of the coordinates), so it is left to a ray; at 4 epsilon every ray meets
+// it and the shaft says so (the case is one the predicate can decide).
 TEST(ShadowShaft, BlockerBetweenTheOffsetOriginAndTheRaysStart) {
   Sampler r{std::mt19937_64(24)};
   for (const float k : {1.0f, 1e3f, 1e6f}) {
@@ -171,7 +173,7 @@ TEST(ShadowShaft, BlockerBetweenTheOffsetOriginAndTheRaysStart) {
     const float eps = ray_epsilon(t.a, t.a, t.b, t.c);  // the same for every point of t
     const std::optional<ShadowShaft> w = make_shadow_shaft(t, {Vec3d(t.a), Vec3d(t.b), Vec3d(t.c)}, light);
     ASSERT_TRUE(w);
-    for (const float height : {1.8f, 4.0f}) {
+    for (const float height : {1.8f, 2.1f, 4.0f}) {
       SCOPED_TRACE(height);
       const float y = k + height * eps;
       const TriangleVertices s{{o.x - 0.005f * k, y, o.z - 0.005f * k},
@@ -184,7 +186,7 @@ TEST(ShadowShaft, BlockerBetweenTheOffsetOriginAndTheRaysStart) {
         ASSERT_TRUE(ray);
         ASSERT_EQ(blocks(s, *ray), !below_start) << "sample " << i;
       }
-      EXPECT_EQ(shaft_blocked_by(*w, s), !below_start);
+      EXPECT_EQ(shaft_blocked_by(*w, s), height > 3) << "blocked only beyond the margin above the rays' start";
     }
   }
 }
