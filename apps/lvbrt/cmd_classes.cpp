@@ -111,7 +111,7 @@ void run_classes(const CLI::App& cmd, ClassesArgs args) {
   {
     Progress progress("classes");
     r = compute_triangle_classes(tree, lights, args.options,
-                                 [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+                                 progress.callback());
   }
 
   std::vector<ViewCounts> view;

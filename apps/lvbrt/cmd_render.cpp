@@ -484,6 +484,18 @@ void print_summary(std::FILE* out, const EngineRun& run, const Scene& scene, con
   }
 }
 
+// --lvb-baseline: the same render on run.engine without culling, for the shadow time and the
+// image comparison.
+template <class Engine>
+void render_baseline(const Scene& scene, const Engine& engine, const RenderOptions& options, const EngineRun& run,
+                     std::optional<RenderStats>& baseline, bool& identical) {
+  Progress progress("render " + run.engine + ", culling off");
+  const RenderResult off =
+      render(scene, engine, options, progress.callback());
+  baseline = off.stats;
+  identical = off.image.pixels == run.result.image.pixels;
+}
+
 // The kd-tree render with LVB culling: bits computed here (or loaded with the tree from
 // --lvb-file). The timed render never verifies: --lvb-verify traces the culled tests in a
 // second pass, so that the shadow time is culling's own; --lvb-baseline renders again
@@ -513,11 +525,10 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
     lvb.test = plan.lvb_test;
     computed = std::move(r.table);
   }
-  const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
   {
     Progress progress("render kdtree, LVB " + std::string(to_string(plan.lvb_mode)));
     const LvbShadowPolicy policy(*tree, *table, plan.lvb_mode, /*verify=*/false);
-    run.result = render(scene, *tree, options, policy, progress_of(progress));
+    run.result = render(scene, *tree, options, policy, progress.callback());
     lvb.counts = policy.counts();
   }
   if (args.lvb_verify) {
@@ -525,32 +536,15 @@ void render_with_lvb(const Scene& scene, const std::vector<TriangleVertices>& tr
     RenderOptions plain = options;
     plain.light_map = -1;
     const LvbShadowPolicy checking(*tree, *table, plan.lvb_mode, /*verify=*/true);
-    render(scene, *tree, plain, checking, progress_of(progress));
+    render(scene, *tree, plain, checking, progress.callback());
     const std::vector<LvbLightCounts> checked = checking.counts();
     for (std::size_t l = 0; l < checked.size(); ++l)
       if (checked[l].culled != lvb.counts[l].culled)
         throw std::runtime_error("the verifying render culled other tests than the timed one (a bug)");
     lvb.counts = checked;
   }
-  if (args.lvb_baseline) {
-    Progress progress("render kdtree, LVB off");
-    const RenderResult off = render(scene, *tree, options, progress_of(progress));
-    lvb.baseline = off.stats;
-    lvb.identical_to_baseline = off.image.pixels == run.result.image.pixels;
-  }
+  if (args.lvb_baseline) render_baseline(scene, *tree, options, run, lvb.baseline, lvb.identical_to_baseline);
   run.lvb = std::move(lvb);
-}
-
-// --lvb-baseline: the same render on run.engine without culling, for the shadow time and the
-// image comparison.
-template <class Engine>
-void render_baseline(const Scene& scene, const Engine& engine, const RenderOptions& options, const EngineRun& run,
-                     std::optional<RenderStats>& baseline, bool& identical) {
-  Progress progress("render " + run.engine + ", culling off");
-  const RenderResult off =
-      render(scene, engine, options, [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
-  baseline = off.stats;
-  identical = off.image.pixels == run.result.image.pixels;
 }
 
 // A render on `engine` through the shadow cache, after the classes when `classes` is given
@@ -569,7 +563,7 @@ void render_through_cache(const Scene& scene, std::span<const TriangleVertices> 
     if (classes) deciding.emplace(*classes, verify);
     const ShadowCachePolicy policy(triangles, scene.lights.size(), c.options, deciding ? &*deciding : nullptr, verify);
     RenderResult r =
-        render(scene, engine, o, policy, [&progress](std::size_t done, std::size_t total) { progress.update(done, total); });
+        render(scene, engine, o, policy, progress.callback());
     c.counts = policy.counts();
     if (deciding) c.class_counts = deciding->counts();
     return r;
@@ -613,9 +607,7 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
     classes.table = std::move(file.table);
   } else {
     Progress progress("visibility classes");
-    classes = compute_triangle_classes(tree, lights, co, [&progress](std::size_t done, std::size_t total) {
-      progress.update(done, total);
-    });
+    classes = compute_triangle_classes(tree, lights, co, progress.callback());
   }
   c.preprocess_seconds = classes.seconds;
   c.memory_bytes = classes.table.memory_bytes();
@@ -625,11 +617,10 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
     run.classes = std::move(c);
     return;
   }
-  const auto progress_of = [](Progress& p) { return [&p](std::size_t done, std::size_t total) { p.update(done, total); }; };
   {
     Progress progress("render " + run.engine + ", visibility classes");
     const ClassShadowPolicy policy(classes.table, nullptr);
-    run.result = render(scene, engine, options, policy, progress_of(progress));
+    run.result = render(scene, engine, options, policy, progress.callback());
     c.counts = policy.counts();
   }
   if (args.lvb_verify) {
@@ -637,7 +628,7 @@ void render_with_classes(const Scene& scene, const KdTree& tree, const Engine& e
     RenderOptions plain = options;
     plain.light_map = -1;
     const ClassShadowPolicy checking(classes.table, &tree);
-    render(scene, engine, plain, checking, progress_of(progress));
+    render(scene, engine, plain, checking, progress.callback());
     c.counts = checking.counts();
   }
   if (args.lvb_baseline) render_baseline(scene, engine, options, run, c.baseline, c.identical_to_baseline);
@@ -703,7 +694,7 @@ void run_render(const CLI::App& cmd, const RenderArgs& args) {
         }
       } else {
         Progress progress("render " + e);
-        const auto update = [&progress](std::size_t done, std::size_t total) { progress.update(done, total); };
+        const auto update = progress.callback();
         if (e == "kdtree") {
           const KdTree tree = KdTree::build(triangles, kd);
           run.build_seconds = tree.stats().build_seconds;

@@ -144,7 +144,7 @@ void run(const CLI::App& cmd, const SimArgs& a) {
   sim::FrameResult result;
   {
     Progress progress("sim");
-    options.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress.update(done, total); };
+    options.progress = progress.callback();
     try {
       result = sim::simulate_frame(scene, tree, mode == LvbMode::kOff ? nullptr : &bits, cfg, options);
     } catch (const sim::SimulationError& e) {

@@ -27,6 +27,10 @@ class Progress {
   /// `done` of `total` units (done is capped at total, which may be an estimate); callable
   /// from any thread.
   void update(std::uint64_t done, std::uint64_t total);
+  /// update() as a callback, for the library's progress hooks (valid while this lives).
+  auto callback() {
+    return [this](std::uint64_t done, std::uint64_t total) { update(done, total); };
+  }
 
   /// Erases the bar and stops: call before printing a report (the destructor calls it).
   void finish();

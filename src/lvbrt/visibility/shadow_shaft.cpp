@@ -145,47 +145,6 @@ Aabbd ShadowShaft::bounds() const {
 }
 
 namespace {
-std::optional<ShadowShaft> finish_shaft(ShadowShaft w, const std::array<Vec3d, 3>& corners);
-}  // namespace
-
-std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
-                                             const Vec3f& light) {
-  const Vec3d a = to_d(tri.a), b = to_d(tri.b), c = to_d(tri.c), l = to_d(light);
-  const Vec3d e1 = b - a, e2 = c - a;
-  const Vec3d n_raw = cross(e1, e2);
-  const double n_len = length(n_raw);
-  if (!(n_len > 0)) return std::nullopt;
-  // Angle between the renderer's float normal normalize(cross(b - a, c - a)) and the exact one:
-  // the float differences and products err by 2^-24 relative, the normalization by ~2^-22.
-  const Vec3d products{std::abs(e1.y * e2.z) + std::abs(e1.z * e2.y), std::abs(e1.z * e2.x) + std::abs(e1.x * e2.z),
-                       std::abs(e1.x * e2.y) + std::abs(e1.y * e2.x)};
-  const double theta = 8 * 0x1p-24 * length(products) / n_len + 0x1p-21;
-  if (theta > 1e-3) return std::nullopt;
-
-  ShadowShaft w;
-  w.theta = theta;
-  w.normal = n_raw / n_len;
-  if (dot(w.normal, l - a) < 0) w.normal = -w.normal;
-  w.light = l;
-  const double scale = std::max({abs_max(a), abs_max(b), abs_max(c)});
-  // epsilon = kRayEpsilon x max(|hit point|, |corners|); the hit point exceeds the corners'
-  // magnitude by rounding only. Along the rounded normal its normal part shrinks by <= theta.
-  const double eps = double(kRayEpsilon) * scale;
-  w.eps_hi = eps * (1 + 0x1p-18);
-  w.eps_lo = eps * (1 - theta);
-  // The hit point: barycentric interpolation in float (with w = 1 - u - v rounded), the
-  // offset's addition, and the offset's part along the plane.
-  // The first point o + tmin dir also carries the rounded direction's error.
-  w.rho_origin = (0x1p-19 + 0x1p-23) * scale + w.eps_hi * (theta + 0x1p-20);
-  w.origin_scale = scale * (1 + 0x1p-10);
-  return finish_shaft(w, corners);
-}
-
-std::optional<ShadowShaft> sub_shaft(const ShadowShaft& parent, const std::array<Vec3d, 3>& corners) {
-  return finish_shaft(parent, corners);
-}
-
-namespace {
 
 // The part's own quantities, on the triangle's (w's light, normal, offsets and margins).
 std::optional<ShadowShaft> finish_shaft(ShadowShaft w, const std::array<Vec3d, 3>& corners) {
@@ -237,6 +196,43 @@ std::optional<ShadowShaft> finish_shaft(ShadowShaft w, const std::array<Vec3d, 3
 
 }  // namespace
 
+std::optional<ShadowShaft> make_shadow_shaft(const TriangleVertices& tri, const std::array<Vec3d, 3>& corners,
+                                             const Vec3f& light) {
+  const Vec3d a = to_d(tri.a), b = to_d(tri.b), c = to_d(tri.c), l = to_d(light);
+  const Vec3d e1 = b - a, e2 = c - a;
+  const Vec3d n_raw = cross(e1, e2);
+  const double n_len = length(n_raw);
+  if (!(n_len > 0)) return std::nullopt;
+  // Angle between the renderer's float normal normalize(cross(b - a, c - a)) and the exact one:
+  // the float differences and products err by 2^-24 relative, the normalization by ~2^-22.
+  const Vec3d products{std::abs(e1.y * e2.z) + std::abs(e1.z * e2.y), std::abs(e1.z * e2.x) + std::abs(e1.x * e2.z),
+                       std::abs(e1.x * e2.y) + std::abs(e1.y * e2.x)};
+  const double theta = 8 * 0x1p-24 * length(products) / n_len + 0x1p-21;
+  if (theta > 1e-3) return std::nullopt;
+
+  ShadowShaft w;
+  w.theta = theta;
+  w.normal = n_raw / n_len;
+  if (dot(w.normal, l - a) < 0) w.normal = -w.normal;
+  w.light = l;
+  const double scale = std::max({abs_max(a), abs_max(b), abs_max(c)});
+  // epsilon = kRayEpsilon x max(|hit point|, |corners|); the hit point exceeds the corners'
+  // magnitude by rounding only. Along the rounded normal its normal part shrinks by <= theta.
+  const double eps = double(kRayEpsilon) * scale;
+  w.eps_hi = eps * (1 + 0x1p-18);
+  w.eps_lo = eps * (1 - theta);
+  // The hit point: barycentric interpolation in float (with w = 1 - u - v rounded), the
+  // offset's addition, and the offset's part along the plane.
+  // The first point o + tmin dir also carries the rounded direction's error.
+  w.rho_origin = (0x1p-19 + 0x1p-23) * scale + w.eps_hi * (theta + 0x1p-20);
+  w.origin_scale = scale * (1 + 0x1p-10);
+  return finish_shaft(w, corners);
+}
+
+std::optional<ShadowShaft> sub_shaft(const ShadowShaft& parent, const std::array<Vec3d, 3>& corners) {
+  return finish_shaft(parent, corners);
+}
+
 namespace {
 
 // The cheap tests first, along the axes whose shaft support was computed once: the shaft's
@@ -258,10 +254,6 @@ bool quickly_separated(const ShadowShaft& w, const TriangleVertices& s) {
   }
   return false;
 }
-
-}  // namespace
-
-namespace {
 
 // Where the segments from the probes (shadow_shaft.h) to the light cross a candidate: the
 // candidate's plane and, through the light, the planes of its edges oriented inward.
@@ -344,7 +336,6 @@ bool shaft_misses(const ShadowShaft& w, const TriangleVertices& s) {
   if (separated_along_any(w, c, sides, e, margin)) return true;
   return false;
 }
-
 
 bool shaft_blocked_by(const ShadowShaft& w, const TriangleVertices& s) {
   // A blocker stops every ray strictly inside, those of the probes too: a cheap necessary test.
